@@ -1,0 +1,213 @@
+"""What every body adapter provides, and the MuJoCo plumbing they share.
+
+A *body* owns one MuJoCo model and its data. It turns a CPG-layout command
+(values in [-1, 1], see :mod:`spinalcpg.conventions`) into actuator controls,
+advances the physics by one control period, and reports the robot's state in
+the package's conventions. Bodies know nothing about tasks, rewards or
+metrics (dm_control's split of physics from task).
+
+Subclasses set the class attributes below and implement
+:meth:`MujocoBody._ctrl_from_command`.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import mujoco
+import numpy as np
+
+from spinalcpg.conventions import LEGS, up_z_from_quaternion, yaw_from_quaternion
+
+
+@dataclass(frozen=True)
+class BodyState:
+    """A snapshot of the robot in world coordinates.
+
+    Attributes:
+        time: simulated time since reset (s).
+        position: trunk position ``(x, y, z)`` (m).
+        yaw: heading about +z (rad, counter-clockwise positive, (-pi, pi]).
+        up_z: z component of the trunk's up axis (1 upright, < 0.3 fallen).
+        height: trunk height above the floor (m).
+        linear_velocity: trunk velocity ``(vx, vy, vz)`` in the world frame (m/s).
+        yaw_rate: angular velocity about world +z (rad/s; negative = turning right).
+        joint_positions: actuated joint angles in command layout (rad).
+        joint_velocities: the same joints' velocities (rad/s).
+        foot_contacts: per leg (FL, FR, RL, RR), whether the foot touches the floor.
+    """
+
+    time: float
+    position: np.ndarray
+    yaw: float
+    up_z: float
+    height: float
+    linear_velocity: np.ndarray
+    yaw_rate: float
+    joint_positions: np.ndarray
+    joint_velocities: np.ndarray
+    foot_contacts: np.ndarray
+
+
+class MujocoBody:
+    """Common MuJoCo plumbing of a body adapter.
+
+    Class attributes a subclass sets:
+        name: the robot's CLI name (``"go2"``, ``"dm-quadruped"``).
+        layout: ``"joints"`` (``compute``) or ``"tendons"`` (``compute_tendon``).
+        joints_per_leg: 3 or 4 for ``"joints"``, 3 channels for ``"tendons"``.
+        trunk_body: name of the trunk body in the model.
+        foot_geoms: foot geom names in LEGS order.
+        state_joints: names of the joints reported in ``joint_positions``, in command layout.
+
+    Instance attributes set by the subclass constructor before calling
+    :meth:`_finish_init`: ``model`` (``mujoco.MjModel``) and ``control_dt`` (s).
+    """
+
+    name: str = ""
+    layout: str = "joints"
+    joints_per_leg: int = 3
+    trunk_body: str = ""
+    foot_geoms: tuple[str, ...] = ()
+    state_joints: tuple[str, ...] = ()
+
+    model: mujoco.MjModel
+    data: mujoco.MjData
+    control_dt: float
+
+    @property
+    def n_commands(self) -> int:
+        """Length of the command vector (4 legs x joints or channels per leg)."""
+        return len(LEGS) * self.joints_per_leg
+
+    # -- construction -----------------------------------------------------------------
+    def _finish_init(self) -> None:
+        """Resolve names to ids, check the control period, and reset."""
+        m = self.model
+        self.data = mujoco.MjData(m)
+        steps = self.control_dt / m.opt.timestep
+        self.n_substeps = int(round(steps))
+        if self.n_substeps < 1 or abs(steps - self.n_substeps) > 1e-9:
+            raise ValueError(
+                f"control_dt must be a whole multiple of the physics timestep "
+                f"{m.opt.timestep} s, got {self.control_dt!r}"
+            )
+        self._trunk_id = _name_to_id(m, mujoco.mjtObj.mjOBJ_BODY, self.trunk_body)
+        self._foot_ids = np.array(
+            [_name_to_id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in self.foot_geoms]
+        )
+        joint_ids = [_name_to_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in self.state_joints]
+        self._qpos_adr = m.jnt_qposadr[joint_ids]
+        self._qvel_adr = m.jnt_dofadr[joint_ids]
+        self._floor_ids = np.flatnonzero(m.geom_bodyid == 0)
+        self.mass = float(m.body_subtreemass[self._trunk_id])
+        self.reset()
+        self.standing_height = float(self.data.xpos[self._trunk_id, 2])
+
+    # -- the interface ----------------------------------------------------------------
+    def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0) -> BodyState:
+        """Put the robot in its standing pose, optionally perturbed.
+
+        Args:
+            rng: random generator for the perturbation (unused when it is 0).
+            perturbation: scale of a random start perturbation, 0..1: joint angles
+                get uniform noise of +-0.05 x perturbation rad, the trunk's yaw
+                +-0.1 x perturbation rad and its height +-0.01 x perturbation m.
+        """
+        if not np.isfinite(perturbation) or not 0.0 <= perturbation <= 1.0:
+            raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
+        self._reset_pose()
+        if perturbation > 0.0:
+            if rng is None:
+                raise ValueError("rng is required when perturbation > 0")
+            self._perturb(rng, perturbation)
+        self.energy_j = 0.0
+        mujoco.mj_forward(self.model, self.data)
+        self._ctrl_from_command(np.zeros(self.n_commands))
+        return self.state()
+
+    def step(self, command: np.ndarray) -> None:
+        """Apply ``command`` (layout of :attr:`n_commands`, values in [-1, 1]) for one
+        control period of :attr:`control_dt` s, accumulating actuator work in
+        :attr:`energy_j` (J, sum of |force x velocity| dt over actuators and substeps).
+
+        Raises:
+            ValueError: if the command has the wrong shape or a non-finite value
+                (nothing reaches an actuator then).
+        """
+        command = np.asarray(command, dtype=float)
+        if command.shape != (self.n_commands,):
+            raise ValueError(f"command must have shape ({self.n_commands},), got {command.shape}")
+        if not np.isfinite(command).all():
+            raise ValueError(f"command must be finite, got {command}")
+        # np.minimum/np.maximum: same result as np.clip, at half its call overhead
+        self._ctrl_from_command(np.minimum(np.maximum(command, -1.0), 1.0))
+        m, d = self.model, self.data
+        force, velocity = d.actuator_force, d.actuator_velocity  # views, valid across mj_step
+        power = np.zeros(m.nu)
+        buf = np.empty(m.nu)
+        for _ in range(self.n_substeps):
+            mujoco.mj_step(m, d)
+            np.multiply(force, velocity, out=buf)
+            np.abs(buf, out=buf)
+            power += buf
+        self.energy_j += float(power.sum()) * m.opt.timestep
+
+    def state(self) -> BodyState:
+        """The robot's state now, in the package's conventions."""
+        d = self.data
+        quat = d.xquat[self._trunk_id]
+        vel = np.empty(6)
+        mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, self._trunk_id, vel, 0)
+        return BodyState(
+            time=float(d.time),
+            position=d.xpos[self._trunk_id].copy(),
+            yaw=yaw_from_quaternion(quat),
+            up_z=up_z_from_quaternion(quat),
+            height=float(d.xpos[self._trunk_id, 2]),
+            linear_velocity=vel[3:].copy(),
+            yaw_rate=float(vel[2]),
+            joint_positions=d.qpos[self._qpos_adr].copy(),
+            joint_velocities=d.qvel[self._qvel_adr].copy(),
+            foot_contacts=self.foot_contacts(),
+        )
+
+    def foot_contacts(self) -> np.ndarray:
+        """Per leg (FL, FR, RL, RR): True where the foot geom touches a floor geom."""
+        d = self.data
+        n = d.ncon
+        out = np.zeros(len(LEGS), dtype=bool)
+        if n == 0:
+            return out
+        g1 = d.contact.geom1[:n]
+        g2 = d.contact.geom2[:n]
+        on_floor = np.isin(g1, self._floor_ids) | np.isin(g2, self._floor_ids)
+        for leg, foot in enumerate(self._foot_ids):
+            out[leg] = bool(np.any(on_floor & ((g1 == foot) | (g2 == foot))))
+        return out
+
+    # -- for subclasses ---------------------------------------------------------------
+    def _reset_pose(self) -> None:
+        raise NotImplementedError
+
+    def _perturb(self, rng: np.random.Generator, scale: float) -> None:
+        """Random start perturbation; assumes the trunk's free joint is qpos[0:7]."""
+        d = self.data
+        d.qpos[self._qpos_adr] += rng.uniform(-0.05, 0.05, len(self._qpos_adr)) * scale
+        d.qpos[2] += rng.uniform(-0.01, 0.01) * scale
+        half_yaw = 0.5 * rng.uniform(-0.1, 0.1) * scale
+        turn = np.array([np.cos(half_yaw), 0.0, 0.0, np.sin(half_yaw)])
+        quat = np.empty(4)
+        mujoco.mju_mulQuat(quat, turn, d.qpos[3:7].copy())
+        d.qpos[3:7] = quat
+
+    def _ctrl_from_command(self, command: np.ndarray) -> None:
+        raise NotImplementedError
+
+
+def _name_to_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
+    """Id of a named model element; ValueError naming it when absent."""
+    idx = mujoco.mj_name2id(model, kind, name)
+    if idx < 0:
+        raise ValueError(f"the model has no {kind.name[6:].lower()} named {name!r}")
+    return idx

@@ -1,0 +1,108 @@
+"""The one definition of every convention in spinalcpg.
+
+Every other module imports these names; none restates them.
+
+Legs
+    ``LEGS = ("FL", "FR", "RL", "RR")``: front-left, front-right, rear-left,
+    rear-right. Every per-leg array in the package (phases, offsets, contacts,
+    duty factors) is in this order. Robot models list their legs in other
+    orders (the menagerie Go2: FR, FL, RR, RL; dm_control's quadruped: front
+    left, front right, back right, back left); body adapters map by *name*.
+
+Joints per leg (direct-joint robots)
+    ``JOINTS_3 = ("abd", "hip", "knee")`` or ``JOINTS_4`` with ``"ankle"``.
+    Command signs, identical for every leg (bodies mirror left and right):
+
+    * ``abd`` +: abduction, the foot moves away from the body's midline.
+    * ``hip`` +: retraction, the foot moves rearward (toward -x).
+    * ``knee`` +: flexion, the foot is pulled up toward the hip.
+    * ``ankle`` +: plantar flexion (push-off).
+
+Channels per leg (tendon-driven robots)
+    ``TENDON_CHANNELS = ("yaw", "lift", "extend")``.
+
+    * ``yaw`` +: the foot moves away from the body's midline.
+    * ``lift`` +: the foot is raised (leg flexed).
+    * ``extend`` +: the foot moves rearward (the leg pushes back).
+
+Frames and signs
+    * Forward is +x of the robot's heading at reset; lateral is +y (left);
+      up is +z.
+    * Yaw is the heading angle about +z, counter-clockwise positive seen from
+      above (right-handed), in radians, wrapped to (-pi, pi].
+    * Steering is in [-1, 1]; **+ turns right**, i.e. clockwise seen from
+      above, i.e. a *negative* yaw rate.
+    * Phases are in radians, wrapped to [0, 2 pi). Gait offsets are fractions
+      of a cycle in [0, 1).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+LEGS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
+N_LEGS: int = len(LEGS)
+
+JOINTS_3: tuple[str, ...] = ("abd", "hip", "knee")
+JOINTS_4: tuple[str, ...] = ("abd", "hip", "knee", "ankle")
+TENDON_CHANNELS: tuple[str, ...] = ("yaw", "lift", "extend")
+
+#: +1 for a left leg, -1 for a right leg (the sign of the leg's y in the trunk frame).
+LEG_SIDE: np.ndarray = np.array([1.0, -1.0, 1.0, -1.0])
+#: +1 for a front leg, -1 for a rear leg (the sign of the leg's x in the trunk frame).
+LEG_FORE_AFT: np.ndarray = np.array([1.0, 1.0, -1.0, -1.0])
+
+#: Steering that turns right (clockwise seen from above) is positive.
+STEERING_RIGHT: float = 1.0
+
+TWO_PI: float = 2.0 * np.pi
+
+
+def joint_names(joints_per_leg: int) -> tuple[str, ...]:
+    """Return the per-leg joint names for ``joints_per_leg`` (3 or 4).
+
+    Raises:
+        ValueError: if ``joints_per_leg`` is not 3 or 4.
+    """
+    if joints_per_leg == 3:
+        return JOINTS_3
+    if joints_per_leg == 4:
+        return JOINTS_4
+    raise ValueError(f"joints_per_leg must be 3 or 4, got {joints_per_leg!r}")
+
+
+def command_index(leg: str, joint: str, joints_per_leg: int) -> int:
+    """Index of ``(leg, joint)`` in a flat per-joint command vector.
+
+    The layout is leg-major: ``[FL abd, FL hip, FL knee, FR abd, ...]``.
+
+    Raises:
+        ValueError: naming the leg or joint if it is unknown.
+    """
+    names = joint_names(joints_per_leg)
+    if leg not in LEGS:
+        raise ValueError(f"leg must be one of {LEGS}, got {leg!r}")
+    if joint not in names:
+        raise ValueError(f"joint must be one of {names}, got {joint!r}")
+    return LEGS.index(leg) * joints_per_leg + names.index(joint)
+
+
+def yaw_from_quaternion(quat: np.ndarray) -> float:
+    """Heading (rad, counter-clockwise about +z) from a MuJoCo ``[w, x, y, z]`` quaternion.
+
+    This is the yaw of the body's x axis projected on the ground plane, which is
+    well defined whatever the roll and pitch (never read the heading off ``w``).
+    """
+    w, x, y, z = (float(v) for v in quat)
+    return float(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
+
+
+def up_z_from_quaternion(quat: np.ndarray) -> float:
+    """z component of the body's up axis in the world frame (1 upright, -1 upside down)."""
+    _, x, y, _ = (float(v) for v in quat)
+    return 1.0 - 2.0 * (x * x + y * y)
+
+
+def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
+    """Wrap an angle (rad) to (-pi, pi]."""
+    return np.pi - np.mod(np.pi - np.asarray(angle), TWO_PI)

@@ -1,0 +1,1 @@
+"""Simulation: rollouts of a body driven by a CPG, their metrics, and scenes."""

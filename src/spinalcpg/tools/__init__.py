@@ -1,0 +1,1 @@
+"""Tools built on the simulation layer: evolution, actors, environments and the CLI."""

@@ -1,0 +1,156 @@
+import math
+
+import numpy as np
+import pytest
+from hypothesis import given, settings
+from hypothesis import strategies as st
+
+from spinalcpg.config import SpinalCPGConfig
+from spinalcpg.conventions import TWO_PI
+from spinalcpg.cpg import BatchedSpinalCPG, SpinalCPG
+from spinalcpg.gaits import GAITS
+from spinalcpg.oscillators import phase_error
+
+
+def test_first_step_by_hand():
+    c = SpinalCPGConfig()
+    cpg = SpinalCPG(12, 3, c)
+    dt = 0.01
+    out = cpg.compute(dt, arousal=0.5)
+    phases = TWO_PI * (np.array(c.phase_offsets) + c.frequency * dt)
+    a = (0.3 + 0.4 / 5000) * 1.0  # maturation after one step; arousal 0.5 -> x1.0
+    expected = np.stack([
+        0.05 * np.sin(np.mod(phases, TWO_PI) / 2),
+        0.35 * np.sin(phases),
+        0.25 * np.sin(phases - math.pi / 2),
+    ], axis=1).ravel() * a
+    np.testing.assert_allclose(out, expected, atol=1e-12)
+    np.testing.assert_allclose(cpg.phases, np.mod(phases, TWO_PI), atol=1e-12)
+
+
+def test_arousal_and_amp_scale_pipeline():
+    c = SpinalCPGConfig(maturation_steps=0, abd_amplitude=0.0)
+    ref = SpinalCPG(12, 3, c).compute(0.01, arousal=0.5)
+    high = SpinalCPG(12, 3, c).compute(0.01, arousal=1.0, amp_scale=0.5)
+    np.testing.assert_allclose(high, ref * 1.3 * 0.5)
+
+
+def test_freq_scale_speeds_the_phase():
+    c = SpinalCPGConfig(coupling_strength=0.0)
+    a, b = SpinalCPG(12, 3, c), SpinalCPG(12, 3, c)
+    a.compute(0.01, freq_scale=1.0)
+    b.compute(0.01, freq_scale=1.4)
+    start = TWO_PI * np.array(c.phase_offsets)
+    np.testing.assert_allclose(np.mod(b.phases - start, TWO_PI),
+                               1.4 * np.mod(a.phases - start, TWO_PI), atol=1e-12)
+
+
+def test_inputs_are_validated_and_clipped():
+    cpg = SpinalCPG(12, 3)
+    for bad_dt in (0.0, -0.01, math.nan, math.inf):
+        with pytest.raises(ValueError, match="dt"):
+            cpg.compute(bad_dt)
+    for name in ("arousal", "freq_scale", "amp_scale", "steering"):
+        for bad in (math.nan, math.inf, -math.inf):
+            with pytest.raises(ValueError, match=name):
+                cpg.compute(0.01, **{name: bad})
+    a, b = SpinalCPG(12, 3), SpinalCPG(12, 3)
+    np.testing.assert_array_equal(a.compute(0.01, steering=5.0, arousal=9.0),
+                                  b.compute(0.01, steering=1.0, arousal=1.0))
+    with pytest.raises(ValueError, match="n_actuators"):
+        SpinalCPG(10, 3)
+    with pytest.raises(ValueError, match="joints_per_leg"):
+        SpinalCPG(20, 5)
+    with pytest.raises(ValueError, match="compute_tendon"):
+        SpinalCPG(16, 4).compute_tendon(0.01)
+
+
+def test_cpg_weight_schedule():
+    c = SpinalCPGConfig(cpg_weight_fade_steps=100)
+    cpg = SpinalCPG(12, 3, c)
+    assert cpg.get_cpg_weight() == pytest.approx(0.8)
+    for _ in range(50):
+        cpg.compute(0.01)
+    assert cpg.get_cpg_weight() == pytest.approx(0.5)
+    for _ in range(100):
+        cpg.compute(0.01)
+    assert cpg.get_cpg_weight() == pytest.approx(0.2)
+
+
+def test_batched_matches_single_and_has_batched_shapes():
+    c = SpinalCPGConfig(phase_offsets=GAITS["trot"])
+    batch = BatchedSpinalCPG(5, 12, 3, c)
+    single = SpinalCPG(12, 3, c)
+    steer = np.linspace(-1, 1, 5)
+    for _ in range(30):
+        out = batch.compute(0.01, steering=steer)
+        ref = single.compute(0.01, steering=float(steer[3]))
+    assert out.shape == (5, 12)
+    assert batch.phases.shape == (5, 4)
+    np.testing.assert_allclose(out[3], ref, atol=1e-12)
+    tendon = BatchedSpinalCPG(5, 12, 3, c).compute_tendon(0.01, amp_scale=np.full(5, 0.5))
+    assert tendon.shape == (5, 12)
+    with pytest.raises(ValueError, match="steering"):
+        batch.compute(0.01, steering=np.zeros(4))
+
+
+def test_gait_transition_has_no_jump():
+    c = SpinalCPGConfig(phase_offsets=GAITS["walk"], frequency=2.0, maturation_steps=0)
+    cpg = SpinalCPG(12, 3, c)
+    dt = 0.005
+    prev = cpg.compute(dt)
+    steady = max(np.abs(cpg.compute(dt) - prev).max() for _ in range(1))
+    cpg.set_gait("trot", transition_s=1.0)
+    largest = 0.0
+    for _ in range(int(1.5 / dt)):
+        out = cpg.compute(dt)
+        largest = max(largest, np.abs(out - prev).max())
+        prev = out
+    # the largest per-step change stays of the order of the steady gait's own
+    assert largest < 2.0 * max(steady, 2 * math.pi * 2.0 * dt * 0.7)
+    assert phase_error(cpg.phases[None], np.array(GAITS["trot"]))[0] < 1e-6
+    assert tuple(cpg.batch.offsets) == pytest.approx(GAITS["trot"])
+
+
+def test_coupling_pulls_a_perturbed_robot_back_into_the_gait():
+    c = SpinalCPGConfig(phase_offsets=GAITS["trot"], coupling_strength=4.0)
+    cpg = SpinalCPG(12, 3, c)
+    cpg.reset(phases=[0.0, 1.0, 4.0, 2.0])
+    for _ in range(300):  # 3 s at 1 Hz
+        cpg.compute(0.01)
+    assert phase_error(cpg.phases[None], np.array(GAITS["trot"]))[0] < 0.01
+
+
+def test_long_runs_stay_exact():
+    """50k coupled steps: the common phase equals 2 pi f t to 1e-9 rad; phasors stay unit."""
+    c = SpinalCPGConfig(phase_offsets=GAITS["trot"], frequency=2.3)
+    cpg = BatchedSpinalCPG(1, 12, 3, c)
+    dt = 0.002
+    for _ in range(50_000):
+        cpg.compute(dt)
+    expected = np.mod(TWO_PI * (np.array(GAITS["trot"]) + 2.3 * dt * 50_000), TWO_PI)
+    err = np.angle(np.exp(1j * (cpg.phases[0] - expected)))
+    assert np.abs(err).max() < 1e-9
+    np.testing.assert_allclose(np.abs(cpg.phasors), 1.0, atol=1e-12)
+
+
+@settings(max_examples=200, deadline=None)
+@given(
+    dt=st.floats(1e-6, 1.0),
+    arousal=st.floats(allow_nan=False, allow_infinity=False),
+    freq_scale=st.floats(allow_nan=False, allow_infinity=False),
+    amp_scale=st.floats(allow_nan=False, allow_infinity=False),
+    steering=st.floats(allow_nan=False, allow_infinity=False),
+    jpl=st.sampled_from([3, 4]),
+    duty=st.floats(0.2, 0.8),
+)
+def test_any_finite_input_gives_finite_commands_in_range(dt, arousal, freq_scale, amp_scale, steering, jpl, duty):
+    c = SpinalCPGConfig(duty_factor=duty, hip_amplitude=2.0, stance_power=3.0, max_amplitude=2.0)
+    cpg = SpinalCPG(4 * jpl, jpl, c)
+    for _ in range(3):
+        out = cpg.compute(dt, arousal, freq_scale, amp_scale, steering)
+        assert out.shape == (4 * jpl,)
+        assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)
+    if jpl == 3:
+        out = cpg.compute_tendon(dt, arousal, freq_scale, amp_scale, steering)
+        assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)

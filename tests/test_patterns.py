@@ -1,0 +1,105 @@
+import math
+
+import numpy as np
+import pytest
+
+from spinalcpg.config import SpinalCPGConfig
+from spinalcpg.conventions import LEG_SIDE
+from spinalcpg.oscillators import phasors_from_phases
+from spinalcpg.patterns import joint_pattern, tendon_pattern, warp_phase
+
+PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
+
+
+def pattern(config, phases=PHASES, amplitude=1.0, steering=0.0, jpl=3):
+    return joint_pattern(phasors_from_phases(phases), config, np.array([amplitude]), steering, jpl)[0]
+
+
+def test_spec_formulas_by_hand():
+    c = SpinalCPGConfig(abd_amplitude=0.05, hip_amplitude=0.35, knee_amplitude=0.25, knee_offset=0.4)
+    out = pattern(c, amplitude=0.7)
+    for leg, phi in enumerate(PHASES[0]):
+        assert out[leg, 0] == pytest.approx(math.sin(phi * 0.5) * 0.05 * 0.7)
+        assert out[leg, 1] == pytest.approx(math.sin(phi) * 0.35 * 0.7)
+        assert out[leg, 2] == pytest.approx(math.sin(phi + 0.4) * 0.25 * 0.7)
+
+
+def test_ankle_term():
+    c = SpinalCPGConfig(ankle_amplitude=0.15, ankle_offset=1.1)
+    out = pattern(c, jpl=4)
+    np.testing.assert_allclose(out[:, 3], np.sin(PHASES[0] + 1.1) * 0.15)
+
+
+def test_abduction_bump_is_non_negative_and_continuous_at_the_wrap():
+    c = SpinalCPGConfig(abd_amplitude=1.0, steering_abd_gain=0.0)
+    phases = np.array([[0.0, 1e-9, np.pi, 2 * np.pi - 1e-9]])
+    abd = pattern(c, phases)[:, 0]
+    np.testing.assert_allclose(abd, [0.0, 0.0, 1.0, 0.0], atol=1e-6)
+    sweep = np.linspace(0, 2 * np.pi, 400, endpoint=False)[None, :].repeat(4, 0).T
+    values = joint_pattern(phasors_from_phases(sweep), c, np.ones(400), 0.0, 3)[:, 0, 0]
+    assert values.min() >= 0.0
+
+
+def test_stance_swing_powers_and_knee_multipliers():
+    c = SpinalCPGConfig(hip_amplitude=0.3, knee_amplitude=0.2, knee_offset=0.0,
+                        stance_power=1.5, swing_power=0.5, knee_swing_mult=2.0, knee_stance_mult=0.25)
+    out = pattern(c)
+    s = np.sin(PHASES[0])
+    np.testing.assert_allclose(out[:, 1], np.where(s > 0, 1.5, 0.5) * 0.3 * s)
+    np.testing.assert_allclose(out[:, 2], np.where(s > 0, 2.0, 0.25) * 0.2 * s)
+
+
+def test_duty_factor_warp():
+    phases = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
+    np.testing.assert_array_equal(warp_phase(phases, 0.5), phases)
+    warped = warp_phase(phases, 0.7)
+    stance = np.mean(np.cos(warped) > 0)  # hip rising: stance
+    assert stance == pytest.approx(0.7, abs=0.002)
+    # continuous: no step larger than the slowest warp's slope allows
+    steps = np.abs(np.diff(np.unwrap(warped)))
+    assert steps.max() < (2 * np.pi / 1000) / (2 * 0.3) + 1e-9
+
+
+def test_plus_steering_shortens_the_right_strides():
+    c = SpinalCPGConfig(hip_amplitude=0.4, steering_stride_gain=0.5)
+    phases = np.full((1, 4), np.pi / 2)  # sin = 1: the hip at its peak
+    straight = pattern(c, phases)[:, 1]
+    right = pattern(c, phases, steering=0.8)[:, 1]
+    left = pattern(c, phases, steering=-0.8)[:, 1]
+    is_right = LEG_SIDE < 0
+    assert np.all(right[is_right] < straight[is_right])
+    assert np.all(right[~is_right] > straight[~is_right])
+    np.testing.assert_allclose(right[is_right], 0.4 * (1 - 0.4))
+    np.testing.assert_allclose(left[is_right], right[~is_right])
+
+
+def test_steering_abduction_sweep_signs():
+    c = SpinalCPGConfig(abd_amplitude=0.0, steering_abd_gain=0.2)
+    phases = np.full((1, 4), np.pi / 2)
+    abd = pattern(c, phases, steering=1.0)[:, 0]
+    # + steering (right turn), feet at the end of stance: the front feet have been swept
+    # left (FL outward +, FR inward -) and the rear feet right (RL inward -, RR outward +),
+    # as planted feet are when the trunk yaws clockwise over them.
+    np.testing.assert_allclose(abd, [0.2, -0.2, -0.2, 0.2])
+
+
+def test_batched_steering_per_robot():
+    c = SpinalCPGConfig()
+    z = phasors_from_phases(np.tile(PHASES, (3, 1)))
+    steer = np.array([-1.0, 0.0, 1.0])
+    out = joint_pattern(z, c, np.ones(3), steer, 3)
+    for n in range(3):
+        np.testing.assert_allclose(out[n], pattern(c, steering=steer[n]))
+
+
+def test_tendon_channels_are_abd_knee_hip():
+    c = SpinalCPGConfig()
+    joints = pattern(c)
+    tendons = tendon_pattern(phasors_from_phases(PHASES), c, np.ones(1), 0.0)[0]
+    np.testing.assert_allclose(tendons, joints[:, [0, 2, 1]])
+
+
+def test_clipped_to_unit_range():
+    c = SpinalCPGConfig(hip_amplitude=2.0, stance_power=3.0)
+    out = pattern(c, amplitude=2.0)
+    assert out.max() <= 1.0 and out.min() >= -1.0
