@@ -12,7 +12,7 @@ PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
 
 
 def pattern(config, phases=PHASES, amplitude=1.0, steering=0.0, jpl=3):
-    return joint_pattern(phasors_from_phases(phases), config, np.array([amplitude]), steering, jpl)[0]
+    return joint_pattern(phasors_from_phases(phases), config, amplitude, steering, jpl)[0].reshape(4, jpl)
 
 
 def test_spec_formulas_by_hand():
@@ -36,7 +36,7 @@ def test_abduction_bump_is_non_negative_and_continuous_at_the_wrap():
     abd = pattern(c, phases)[:, 0]
     np.testing.assert_allclose(abd, [0.0, 0.0, 1.0, 0.0], atol=1e-6)
     sweep = np.linspace(0, 2 * np.pi, 400, endpoint=False)[None, :].repeat(4, 0).T
-    values = joint_pattern(phasors_from_phases(sweep), c, np.ones(400), 0.0, 3)[:, 0, 0]
+    values = joint_pattern(phasors_from_phases(sweep), c, 1.0, 0.0, 3)[:, 0]
     assert values.min() >= 0.0
 
 
@@ -87,7 +87,7 @@ def test_batched_steering_per_robot():
     c = SpinalCPGConfig()
     z = phasors_from_phases(np.tile(PHASES, (3, 1)))
     steer = np.array([-1.0, 0.0, 1.0])
-    out = joint_pattern(z, c, np.ones(3), steer, 3)
+    out = joint_pattern(z, c, 1.0, steer, 3).reshape(3, 4, 3)
     for n in range(3):
         np.testing.assert_allclose(out[n], pattern(c, steering=steer[n]))
 
@@ -95,7 +95,7 @@ def test_batched_steering_per_robot():
 def test_tendon_channels_are_abd_knee_hip():
     c = SpinalCPGConfig()
     joints = pattern(c)
-    tendons = tendon_pattern(phasors_from_phases(PHASES), c, np.ones(1), 0.0)[0]
+    tendons = tendon_pattern(phasors_from_phases(PHASES), c, 1.0, 0.0)[0].reshape(4, 3)
     np.testing.assert_allclose(tendons, joints[:, [0, 2, 1]])
 
 

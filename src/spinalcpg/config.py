@@ -141,12 +141,9 @@ class SpinalCPGConfig:
                 raise ValueError(f"phase_offsets must each be in [0, 1) cycles, got {offsets!r}")
         object.__setattr__(self, "phase_offsets", values)
 
-    def amplitude(self, step: np.ndarray | int) -> np.ndarray | float:
+    def amplitude(self, step: int) -> float:
         """Matured amplitude ``base + (max - base) m`` after ``step`` steps (before arousal)."""
-        if self.maturation_steps == 0:
-            m = np.ones_like(np.asarray(step, dtype=float))
-        else:
-            m = np.minimum(1.0, np.asarray(step, dtype=float) / self.maturation_steps)
+        m = 1.0 if self.maturation_steps == 0 else min(1.0, step / self.maturation_steps)
         return self.base_amplitude + (self.max_amplitude - self.base_amplitude) * m
 
 

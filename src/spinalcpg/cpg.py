@@ -34,12 +34,10 @@ from spinalcpg.config_io import load_cpg_config, save_cpg_config
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
 from spinalcpg.gaits import gait_offsets
 from spinalcpg.oscillators import (
-    RENORMALISE_EVERY,
     advance_phasors,
     offset_phasors,
     phases_from_phasors,
     phasors_from_phases,
-    renormalise,
 )
 from spinalcpg.patterns import joint_pattern, tendon_pattern
 
@@ -61,7 +59,7 @@ class BatchedSpinalCPG:
 
     State (all public, nothing hidden): ``phasors`` ``(N, 4)`` unit complex
     ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
-    ``(N,)`` compute calls since reset, ``offsets`` ``(4,)`` the gait the
+    compute calls since reset (the batch steps together), ``offsets`` ``(4,)`` the gait the
     coupling pulls toward (cycles), and a gait transition in progress, if any.
     """
 
@@ -101,8 +99,7 @@ class BatchedSpinalCPG:
                     f"phases must be finite with shape ({self.n_robots}, {N_LEGS}), got {phases!r}"
                 )
         self.phasors = phasors_from_phases(phases)
-        self._since_renormalise = 0
-        self.steps = np.zeros(self.n_robots, dtype=np.int64)
+        self.steps = 0
         self._transition: tuple[np.ndarray, np.ndarray, float, float] | None = None
 
     @property
@@ -145,8 +142,7 @@ class BatchedSpinalCPG:
         """One step of per-joint commands, shape ``(N, n_actuators)``, leg-major:
         ``[FL abd, FL hip, FL knee(, FL ankle), FR ..., RL ..., RR ...]``."""
         a, s = self._advance(dt, arousal, freq_scale, amp_scale, steering)
-        out = joint_pattern(self.phasors, self.config, a, s, self.joints_per_leg)
-        return out.reshape(self.n_robots, self.n_actuators)
+        return joint_pattern(self.phasors, self.config, a, s, self.joints_per_leg)
 
     def compute_tendon(
         self,
@@ -163,12 +159,12 @@ class BatchedSpinalCPG:
                 f"got {self.n_actuators}"
             )
         a, s = self._advance(dt, arousal, freq_scale, amp_scale, steering)
-        return tendon_pattern(self.phasors, self.config, a, s).reshape(self.n_robots, -1)
+        return tendon_pattern(self.phasors, self.config, a, s)
 
-    def get_cpg_weight(self) -> np.ndarray:
-        """The spec's weight schedule, ``(N,)``: start -> end linearly over cpg_weight_fade_steps."""
+    def get_cpg_weight(self) -> float:
+        """The spec's weight schedule: start -> end linearly over cpg_weight_fade_steps."""
         c = self.config
-        fade = np.minimum(1.0, self.steps / max(c.cpg_weight_fade_steps, 1))
+        fade = min(1.0, self.steps / max(c.cpg_weight_fade_steps, 1))
         return c.cpg_weight_start + (c.cpg_weight_end - c.cpg_weight_start) * fade
 
     def _advance(self, dt, arousal, freq_scale, amp_scale, steering):
@@ -189,11 +185,9 @@ class BatchedSpinalCPG:
             rotation = np.exp(1j * turn)[:, None]
         self.phasors = advance_phasors(self.phasors, rotation, self._unshift, c.coupling_strength * dt)
         self.steps += 1
-        self._since_renormalise += 1
-        if self._since_renormalise >= RENORMALISE_EVERY:
-            self.phasors = renormalise(self.phasors)
-            self._since_renormalise = 0
-        amplitude = c.amplitude(self.steps) * ((0.7 + 0.6 * arousal) * amp_scale)
+        amplitude = c.amplitude(self.steps) * (0.7 + 0.6 * arousal) * amp_scale
+        if not isinstance(amplitude, float):
+            amplitude = amplitude[:, None]
         return amplitude, steering
 
     def _step_transition(self, dt: float) -> None:
@@ -212,11 +206,16 @@ class BatchedSpinalCPG:
             if not math.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value!r}")
             return min(max(float(value), low), high)
-        arr = np.asarray(value, dtype=float)
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be a number or an array of numbers, got {value!r}") from None
         if arr.shape not in ((), (self.n_robots,)):
             raise ValueError(f"{name} must be a scalar or shape ({self.n_robots},), got {arr.shape}")
-        if not np.all(np.isfinite(arr)):
+        if not np.isfinite(arr).all():
             raise ValueError(f"{name} must be finite, got {value!r}")
+        if arr.ndim == 0:
+            return min(max(float(arr), low), high)
         return np.clip(arr, low, high)
 
 
@@ -250,7 +249,7 @@ class SpinalCPG:
 
     @property
     def steps(self) -> int:
-        return int(self.batch.steps[0])
+        return self.batch.steps
 
     def reset(self, phases: Sequence[float] | None = None) -> None:
         self.batch.reset(None if phases is None else np.asarray(phases, dtype=float)[None, :])
@@ -269,7 +268,7 @@ class SpinalCPG:
         return self.batch.compute_tendon(dt, arousal, freq_scale, amp_scale, steering)[0]
 
     def get_cpg_weight(self) -> float:
-        return float(self.batch.get_cpg_weight()[0])
+        return self.batch.get_cpg_weight()
 
     @classmethod
     def from_evolved(cls, path: str | PathLike, n_actuators: int, jpleg: int = 4) -> SpinalCPG:

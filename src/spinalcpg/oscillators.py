@@ -18,9 +18,8 @@ to the gait's offsets. Near the gait, relative-phase errors decay like
 ``z = exp(i phi)`` and a step is a rotation ``z <- z exp(i (2 pi f dt)) (1 + i eps) / |1 + i eps|``
 with ``eps = k dt C`` (the coupling increment; the normalised ``1 + i eps`` is a
 rotation by ``atan(eps)``, which differs from ``eps`` by O(eps^3), below the
-Euler step's own O(eps^2) error). Both factors have modulus 1, so a phasor
-keeps its length up to rounding, which :func:`renormalise` removes every
-:data:`RENORMALISE_EVERY` steps: a phasor never grows, so hours of simulated
+Euler step's own O(eps^2) error). Every step divides by the modulus, so a
+phasor never grows or shrinks, so hours of simulated
 time lose no precision, and ``sin(phi)``, ``cos(phi)`` are read off ``z``
 without evaluating a trigonometric function: this is what keeps a step cheap
 for thousands of robots. The coupling sum uses the order parameter
@@ -32,9 +31,6 @@ from __future__ import annotations
 import numpy as np
 
 from spinalcpg.conventions import TWO_PI
-
-#: Steps between renormalisations of the phasors' modulus.
-RENORMALISE_EVERY = 1024
 
 
 def phasors_from_phases(phases: np.ndarray) -> np.ndarray:
@@ -60,8 +56,7 @@ def coupling_term(z: np.ndarray, unshift: np.ndarray) -> np.ndarray:
         unshift: ``(4,)`` or ``(N, 4)`` :func:`offset_phasors` of the gait.
     """
     w = z * unshift
-    re, im = w.real, w.imag
-    return re * im.sum(axis=-1, keepdims=True) - im * re.sum(axis=-1, keepdims=True)
+    return (w.conj() * w.sum(axis=-1, keepdims=True)).imag
 
 
 def advance_phasors(
@@ -80,14 +75,9 @@ def advance_phasors(
     """
     new = z * rotation
     if coupling_dt > 0.0:
-        eps = coupling_dt * coupling_term(z, unshift)
-        new *= (1.0 + 1j * eps) / np.sqrt(1.0 + eps * eps)
+        new *= 1.0 + 1j * (coupling_dt * coupling_term(z, unshift))
+    new /= np.abs(new)
     return new
-
-
-def renormalise(z: np.ndarray) -> np.ndarray:
-    """``z / |z|``: removes the rounding drift of the phasors' modulus (about 1e-16 a step)."""
-    return z / np.abs(z)
 
 
 def phase_error(phases: np.ndarray, offsets: np.ndarray) -> np.ndarray:

@@ -35,10 +35,12 @@ Extensions, each neutral at its default:
   moves the front feet toward the inner side and the rear feet toward the
   outer side during stance, which yaws the trunk the same way.
 
-Every command is clipped to [-1, 1]. Computationally each joint is a linear
+Every command is clipped to [-1, 1]. Computationally each command is a linear
 combination of three per-leg waveforms, ``sin(phase/2)``, ``sin(psi)`` and
-``cos(psi)`` (``sin(phase/2) = sqrt((1 - cos phase) / 2)`` on [0, 2 pi)), with
-coefficients derived once per config, followed by the sign-dependent gains.
+``cos(psi)`` (``2 sin(phase/2) = |exp(i phase) - 1|`` on [0, 2 pi)): one
+matrix product with coefficients derived once per config (plus one for
+steering), then the sign-dependent gains, so a step costs a dozen numpy calls
+whatever the batch size.
 """
 
 from __future__ import annotations
@@ -76,76 +78,87 @@ def warp_phase(phases: np.ndarray, duty_factor: float) -> np.ndarray:
 def joint_pattern(
     z: np.ndarray,
     config: SpinalCPGConfig,
-    amplitude: np.ndarray,
+    amplitude: np.ndarray | float,
     steering: np.ndarray | float,
     joints_per_leg: int,
 ) -> np.ndarray:
-    """Per-joint commands ``(N, 4, joints_per_leg)`` as [abd, hip, knee(, ankle)] per leg.
+    """Per-joint commands ``(N, 4 x joints_per_leg)``, leg-major: [abd, hip, knee(, ankle)] per leg.
 
     Args:
         z: ``(N, 4)`` oscillator phasors ``exp(i phase)``.
         config: the CPG parameters.
-        amplitude: ``(N,)`` amplitude pipeline value ``a`` (>= 0).
-        steering: scalar or ``(N,)`` steering in [-1, 1], + turns right.
+        amplitude: amplitude pipeline value ``a`` (>= 0), a scalar or ``(N, 1)``.
+        steering: steering in [-1, 1] (+ turns right), a scalar or ``(N,)``.
         joints_per_leg: 3 (abd, hip, knee) or 4 (with ankle).
     """
-    k = _coefficients(config, joints_per_leg)
-    if config.duty_factor == 0.5:
-        sin_psi, cos_psi = z.imag, z.real
-    else:
-        psi = warp_phase(phases_from_phasors(z), config.duty_factor)
-        sin_psi, cos_psi = np.sin(psi), np.cos(psi)
-    bump = np.sqrt(np.maximum(0.5 - 0.5 * z.real, 0.0))  # sin(phase / 2), phase in [0, 2 pi)
-    if np.ndim(steering) == 0:
-        sin_coeff = k.sin + steering * k.sin_per_steering
-    else:
-        sin_coeff = k.sin + np.asarray(steering)[:, None, None] * k.sin_per_steering
-    raw = bump[..., None] * k.bump + sin_psi[..., None] * sin_coeff + cos_psi[..., None] * k.cos
-    if k.signed:
-        raw *= np.where(raw > 0.0, k.gain_positive, k.gain_negative)
-    raw *= amplitude[:, None, None]
-    return np.clip(raw, -1.0, 1.0, out=raw)
+    return _pattern(z, config, amplitude, steering, _coefficients(config, joints_per_leg, False))
 
 
 def tendon_pattern(
     z: np.ndarray,
     config: SpinalCPGConfig,
-    amplitude: np.ndarray,
+    amplitude: np.ndarray | float,
     steering: np.ndarray | float,
 ) -> np.ndarray:
-    """Per-channel commands ``(N, 4, 3)`` as [yaw, lift, extend] per leg.
+    """Per-channel commands ``(N, 12)``, leg-major: [yaw, lift, extend] per leg.
 
     The same formulas as :func:`joint_pattern`, assigned by function: yaw is the
     abduction term (foot away from the midline), lift is the knee term (the foot
     rises in swing), extend is the hip term (the foot pushes rearward in stance).
     """
-    return joint_pattern(z, config, amplitude, steering, 3)[..., TENDON_FROM_JOINT]
+    return _pattern(z, config, amplitude, steering, _coefficients(config, 3, True))
+
+
+def _pattern(z, config, amplitude, steering, k: _Coefficients) -> np.ndarray:
+    if config.duty_factor == 0.5:
+        sin_psi, cos_psi = z.imag, z.real
+    else:
+        psi = warp_phase(phases_from_phasors(z), config.duty_factor)
+        sin_psi, cos_psi = np.sin(psi), np.cos(psi)
+    # |exp(i phase) - 1| = 2 sin(phase / 2) >= 0 for phase in [0, 2 pi); the 1/2 is in the coefficients
+    twice_bump = np.abs(z - 1.0)
+    features = np.concatenate((twice_bump, sin_psi, cos_psi), axis=1)
+    out = features @ k.straight
+    if isinstance(steering, float):
+        if steering != 0.0:
+            out += steering * (features @ k.per_steering)
+    else:
+        out += steering[:, None] * (features @ k.per_steering)
+    if k.signed:
+        out *= np.where(out > 0.0, k.gain_positive, k.gain_negative)
+    out *= amplitude
+    np.minimum(out, 1.0, out=out)
+    return np.maximum(out, -1.0, out=out)
 
 
 class _Coefficients:
-    """Per-config coefficients of the three waveforms, each ``(4, J)``, and the sign gains ``(J,)``."""
+    """Linear maps from the 12 waveform features ``[2 sin(phase/2) x 4, sin(psi) x 4, cos(psi) x 4]``
+    to the ``4 J`` leg-major outputs (``straight`` and ``per_steering``, each ``(12, 4J)``), and the
+    sign-dependent gains ``(4J,)``."""
 
-    def __init__(self, c: SpinalCPGConfig, joints_per_leg: int) -> None:
-        shape = (N_LEGS, joints_per_leg)
-        self.bump = np.zeros(shape)
-        self.sin = np.zeros(shape)
-        self.cos = np.zeros(shape)
-        self.sin_per_steering = np.zeros(shape)
-        self.bump[:, 0] = c.abd_amplitude
-        self.sin_per_steering[:, 0] = c.steering_abd_gain * LEG_SIDE * LEG_FORE_AFT
-        self.sin[:, 1] = c.hip_amplitude
-        self.sin_per_steering[:, 1] = c.hip_amplitude * c.steering_stride_gain * LEG_SIDE
-        terms = [(2, c.knee_amplitude, c.knee_offset), (3, c.ankle_amplitude, c.ankle_offset)]
-        for j, amp, offset in terms[: joints_per_leg - 2]:
-            self.sin[:, j] = amp * np.cos(offset)
-            self.cos[:, j] = amp * np.sin(offset)
+    def __init__(self, c: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> None:
+        n_out = N_LEGS * joints_per_leg
+        self.straight = np.zeros((3 * N_LEGS, n_out))
+        self.per_steering = np.zeros((3 * N_LEGS, n_out))
         positive = [1.0, c.stance_power, c.knee_swing_mult, 1.0][:joints_per_leg]
         negative = [1.0, c.swing_power, c.knee_stance_mult, 1.0][:joints_per_leg]
-        self.gain_positive = np.array(positive)
-        self.gain_negative = np.array(negative)
+        order = TENDON_FROM_JOINT if tendons else tuple(range(joints_per_leg))
+        for leg in range(N_LEGS):
+            bump, sin, cos = leg, N_LEGS + leg, 2 * N_LEGS + leg
+            col = {term: leg * joints_per_leg + slot for slot, term in enumerate(order)}
+            self.straight[bump, col[0]] = 0.5 * c.abd_amplitude  # the feature is 2 sin(phase / 2)
+            self.per_steering[sin, col[0]] = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
+            self.straight[sin, col[1]] = c.hip_amplitude
+            self.per_steering[sin, col[1]] = c.hip_amplitude * c.steering_stride_gain * LEG_SIDE[leg]
+            shifted = [(2, c.knee_amplitude, c.knee_offset), (3, c.ankle_amplitude, c.ankle_offset)]
+            for term, amp, offset in shifted[: joints_per_leg - 2]:
+                self.straight[sin, col[term]] = amp * np.cos(offset)
+                self.straight[cos, col[term]] = amp * np.sin(offset)
+        self.gain_positive = np.tile([positive[t] for t in order], N_LEGS)
+        self.gain_negative = np.tile([negative[t] for t in order], N_LEGS)
         self.signed = positive != negative
 
 
 @lru_cache(maxsize=64)
-def _coefficients(config: SpinalCPGConfig, joints_per_leg: int) -> _Coefficients:
-    return _Coefficients(config, joints_per_leg)
+def _coefficients(config: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> _Coefficients:
+    return _Coefficients(config, joints_per_leg, tendons)

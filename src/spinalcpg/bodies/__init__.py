@@ -17,23 +17,32 @@ from spinalcpg.bodies.base import BodyState, MujocoBody
 ROBOTS: tuple[str, ...] = ("go2", "dm-quadruped")
 
 
-def make_body(robot: str, **kwargs) -> MujocoBody:
+def make_body(robot: str, profile: dict | None = None, **kwargs) -> MujocoBody:
     """Construct the body adapter named ``robot`` (see :data:`ROBOTS`).
 
-    Keyword arguments go to the adapter's constructor (e.g. ``profile=``).
+    Args:
+        robot: ``"go2"`` or ``"dm-quadruped"``.
+        profile: the adapter's profile fields as a dict (e.g. the ``body_profile``
+            a shipped or evolved cpg_config.json carries); the profile's defaults if None.
+        **kwargs: further arguments of the adapter's constructor.
 
     Raises:
-        ValueError: for an unknown robot name.
+        ValueError: for an unknown robot name or a bad profile field.
     """
     if robot == "go2":
-        from spinalcpg.bodies.go2 import Go2Body
-
-        return Go2Body(**kwargs)
-    if robot == "dm-quadruped":
-        from spinalcpg.bodies.dm_quadruped import DmQuadrupedBody
-
-        return DmQuadrupedBody(**kwargs)
-    raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+        from spinalcpg.bodies.go2 import Go2Body as body_class
+        from spinalcpg.bodies.go2 import Go2Profile as profile_class
+    elif robot == "dm-quadruped":
+        from spinalcpg.bodies.dm_quadruped import DmQuadrupedBody as body_class
+        from spinalcpg.bodies.dm_quadruped import DmQuadrupedProfile as profile_class
+    else:
+        raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+    if profile is not None:
+        try:
+            kwargs["profile"] = profile_class(**profile)
+        except TypeError as exc:
+            raise ValueError(f"bad {robot} body profile {profile!r}: {exc}") from None
+    return body_class(**kwargs)
 
 
 __all__ = ["ROBOTS", "BodyState", "MujocoBody", "make_body"]

@@ -100,6 +100,10 @@ class MujocoBody:
         self._qpos_adr = m.jnt_qposadr[joint_ids]
         self._qvel_adr = m.jnt_dofadr[joint_ids]
         self._floor_ids = np.flatnonzero(m.geom_bodyid == 0)
+        # Lookups for foot_contacts: is each geom a floor (world) geom; which leg owns it (-1: none).
+        self._geom_is_floor = m.geom_bodyid == 0
+        self._geom_leg = np.full(m.ngeom, -1, dtype=np.intp)
+        self._geom_leg[self._foot_ids] = np.arange(len(self._foot_ids))
         self.mass = float(m.body_subtreemass[self._trunk_id])
         self.reset()
         self.standing_height = float(self.data.xpos[self._trunk_id, 2])
@@ -181,9 +185,10 @@ class MujocoBody:
             return out
         g1 = d.contact.geom1[:n]
         g2 = d.contact.geom2[:n]
-        on_floor = np.isin(g1, self._floor_ids) | np.isin(g2, self._floor_ids)
-        for leg, foot in enumerate(self._foot_ids):
-            out[leg] = bool(np.any(on_floor & ((g1 == foot) | (g2 == foot))))
+        # a foot-floor contact has the floor on one side and a foot on the other
+        leg = np.where(self._geom_is_floor[g1], self._geom_leg[g2], self._geom_leg[g1])
+        leg = leg[(self._geom_is_floor[g1] | self._geom_is_floor[g2]) & (leg >= 0)]
+        out[leg] = True
         return out
 
     # -- for subclasses ---------------------------------------------------------------

@@ -96,6 +96,7 @@ def run_rollout(
     record: bool = False,
     progress: bool = False,
     dt: float | None = None,
+    on_step: Callable[[MujocoBody], None] | None = None,
 ) -> RolloutResult:
     """Run ``body`` driven by ``cpg`` for ``seconds`` of simulated time.
 
@@ -115,6 +116,9 @@ def run_rollout(
         progress: show a progress bar (steps/s and ETA).
         dt: if given, must equal ``body.control_dt``: the CPG always steps with
             the body's control period, and a mismatch is an error, not a drift.
+        on_step: optional ``on_step(body)``, called after every control step (e.g. a
+            :class:`spinalcpg.viz.video.VideoRecorder` rendering frames); it must not
+            change the simulation.
 
     Raises:
         ValueError: bad ``seconds`` or ``seed``, a ``dt`` mismatch, or a CPG whose
@@ -148,6 +152,8 @@ def run_rollout(
         cpg_command = step_cpg(body.control_dt, mod.arousal, mod.freq_scale, mod.amp_scale, mod.steering)
         command = cpg_command if motor is None else motor(state, cpg_command)
         body.step(command)
+        if on_step is not None:
+            on_step(body)
         state = body.state()
         tracker.step(state.position, state.yaw, state.foot_contacts)
         if recorder is not None:

@@ -33,21 +33,21 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
 
 
-def resolve_config(robot: str, gait: str | None, config_path: str | None) -> tuple[SpinalCPGConfig, str]:
-    """The CPG config the options ask for, and a one-line description of where it came from."""
+def resolve_config(robot: str, gait: str | None, config_path: str | None) -> tuple[SpinalCPGConfig, dict, str]:
+    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
     if config_path is not None:
-        config, _ = load_cpg_config(config_path)
+        config, meta = load_cpg_config(config_path)
         source = config_path
         if gait is not None:
             config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
             source += f" with {gait} offsets"
-        return config, source
+        return config, meta, source
     config, meta = default_config(robot, gait or "trot")
     origin = meta.get("provenance", {}).get("method", "shipped")
     source = f"shipped {robot} {gait or 'trot'} ({origin})"
     if "derived_from" in meta:
         source = f"shipped {meta['derived_from']} with {gait} offsets"
-    return config, source
+    return config, meta, source
 
 
 def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
@@ -56,9 +56,13 @@ def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
 
 
 def build(robot: str, gait: str | None, config_path: str | None, **body_kwargs):
-    """(body, cpg, config source) for the options."""
-    config, source = resolve_config(robot, gait, config_path)
-    body = make_body(robot, **body_kwargs)
+    """(body, cpg, config source) for the options.
+
+    A config whose metadata carries a ``body_profile`` (evolved configs do) sets
+    the body's profile too.
+    """
+    config, meta, source = resolve_config(robot, gait, config_path)
+    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
     return body, make_cpg(body, config), source
 
 

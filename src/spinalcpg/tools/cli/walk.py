@@ -6,6 +6,7 @@ With no options the Go2 trots for 20 s with the shipped configuration.
 from __future__ import annotations
 
 import argparse
+import contextlib
 
 from spinalcpg.simulation.rollout import Descending, run_rollout
 from spinalcpg.tools.cli.common import add_robot_options, build, print_summary, result_json, write_json
@@ -20,7 +21,8 @@ def add_parser(sub) -> None:
                    help="run seeds seed .. seed+N-1 and report mean +- sd (default 1)")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="gait diagram and traces")
     p.add_argument("--video", default=None, metavar="FILE.mp4", help="offscreen video (.mp4 or .gif)")
-    p.add_argument("--fps", type=int, default=30, help="video frame rate (default 30)")
+    p.add_argument("--fps", type=int, default=30,
+                   help="video frames per second of simulated time, 1..control rate (default 30)")
     p.add_argument("--resolution", default="640x480", help="video resolution WxH (default 640x480)")
     p.set_defaults(run=run)
 
@@ -29,16 +31,25 @@ def run(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
     body, cpg, source = build(args.robot, args.gait, args.config)
-    record = args.plot is not None or args.video is not None
+    video = None
+    if args.video is not None:  # made first: a missing video backend fails before the rollouts
+        from spinalcpg.viz.video import VideoRecorder, parse_resolution
+
+        width, height = parse_resolution(args.resolution)
+        video = VideoRecorder(body, args.video, fps=args.fps, width=width, height=height,
+                              duration_s=args.seconds)
     results = []
-    for seed in range(args.seed, args.seed + args.seeds):
-        results.append(run_rollout(
-            body, cpg, args.seconds, seed,
-            descending=Descending(steering=args.steering),
-            perturbation=args.perturbation,
-            record=record and seed == args.seed,
-            progress=args.seconds * args.seeds >= 60.0,
-        ))
+    with video or contextlib.nullcontext():
+        for seed in range(args.seed, args.seed + args.seeds):
+            first = seed == args.seed
+            results.append(run_rollout(
+                body, cpg, args.seconds, seed,
+                descending=Descending(steering=args.steering),
+                perturbation=args.perturbation,
+                record=args.plot is not None and first,
+                progress=video is None and args.seconds * args.seeds >= 60.0,
+                on_step=video if first else None,
+            ))
     gait = args.gait or "trot"
     title = (f"spinalcpg walk: {body.name}, {gait}, {args.seconds:g} s, "
              f"seed{'s' if args.seeds > 1 else ''} {args.seed}"
@@ -49,11 +60,8 @@ def run(args) -> int:
 
         plot_rollout(results[0], args.plot, title=f"{body.name} {gait}")
         print(f"  plot written to {args.plot}")
-    if args.video is not None:
-        from spinalcpg.viz.video import render_rollout_video
-
-        render_rollout_video(body, cpg, args, args.video)
-        print(f"  video written to {args.video}")
+    if video is not None:
+        print(f"  video written to {args.video} ({video.frames} frames at {video.fps} fps, seed {args.seed})")
     if args.json is not None:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
                           perturbation=args.perturbation)

@@ -1,0 +1,84 @@
+"""Closed-loop throughput versus raw ``mj_step`` on the same model and the same motion.
+
+1. Closed loop: the shipped CPG and the body adapter (CPG + PD target mapping +
+   physics + actuator-work bookkeeping) for ``--seconds`` of simulated trot; the
+   controls sent at each control step are recorded.
+2. Raw: the same model from the same start, stepping ``mujoco.mj_step`` with the
+   recorded controls replayed, so that both runs do the same contact and solver
+   work (a standing robot steps about 2.5x faster than a trotting one).
+3. Full rollout: ``run_rollout`` (adds state read-out, fall checks and metrics).
+
+Prints physics steps per second of each and the ratios. The target of issue 3
+is closed loop >= 0.7 x raw.
+
+    python benchmarks/bench_throughput.py --robot go2 --seconds 10
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import mujoco
+import numpy as np
+
+from spinalcpg.bodies import ROBOTS, make_body
+from spinalcpg.cpg import SpinalCPG
+from spinalcpg.presets import default_config
+from spinalcpg.simulation.rollout import run_rollout
+
+
+def closed_loop(body, cpg, n_control):
+    body.reset()
+    cpg.reset()
+    step_cpg = cpg.compute_tendon if body.layout == "tendons" else cpg.compute
+    ctrls = np.empty((n_control, body.model.nu))
+    t0 = time.perf_counter()
+    for k in range(n_control):
+        body.step(step_cpg(body.control_dt))
+        ctrls[k] = body.data.ctrl
+    return time.perf_counter() - t0, ctrls
+
+
+def raw(body, ctrls):
+    body.reset()
+    m, d = body.model, body.data
+    n_sub = body.n_substeps
+    t0 = time.perf_counter()
+    for ctrl in ctrls:
+        d.ctrl[:] = ctrl
+        for _ in range(n_sub):
+            mujoco.mj_step(m, d)
+    return time.perf_counter() - t0
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--robot", default="go2", choices=ROBOTS)
+    parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per measurement")
+    parser.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
+    args = parser.parse_args()
+
+    config, meta = default_config(args.robot, "trot")
+    body = make_body(args.robot, profile=meta.get("body_profile"))
+    cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+    n_control = int(round(args.seconds / body.control_dt))
+    n_physics = n_control * body.n_substeps
+    best_loop = best_raw = best_rollout = np.inf
+    for _ in range(args.repeats):
+        loop_s, ctrls = closed_loop(body, cpg, n_control)
+        best_loop = min(best_loop, loop_s)
+        best_raw = min(best_raw, raw(body, ctrls))
+        t0 = time.perf_counter()
+        run_rollout(body, cpg, args.seconds)
+        best_rollout = min(best_rollout, time.perf_counter() - t0)
+    rate = {name: n_physics / s for name, s in
+            (("raw mj_step", best_raw), ("closed loop", best_loop), ("full rollout", best_rollout))}
+    print(f"{args.robot}: {n_physics} physics steps ({body.model.opt.timestep * 1000:g} ms), "
+          f"control every {body.n_substeps} steps, best of {args.repeats}")
+    for name, r in rate.items():
+        print(f"  {name:<14s}{r:>10,.0f} steps/s   ratio to raw {r / rate['raw mj_step']:.2f}")
+
+
+if __name__ == "__main__":
+    main()

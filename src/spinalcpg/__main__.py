@@ -1,0 +1,7 @@
+"""``python -m spinalcpg``: the same as the ``spinalcpg`` command."""
+
+import sys
+
+from spinalcpg.tools.cli import main
+
+sys.exit(main())

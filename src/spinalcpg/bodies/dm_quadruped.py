@@ -1,0 +1,358 @@
+"""The dm_control suite quadruped body adapter (``dm_control/suite/quadruped.xml``).
+
+The model
+    A 107 kg ellipsoid trunk (``torso``) with four legs splayed at 45 degrees from
+    the trunk's x axis (front legs point forward-out, rear legs rearward-out). The
+    model faces +x (its eyes are at +x), so forward is +x of the initial heading;
+    no rotation is needed. Each leg has a ``yaw`` hinge (axis +z), and a
+    ``pitch``/``knee``/``ankle`` chain kept (softly) at ``pitch + knee + ankle = 0``
+    by an equality constraint, driven by two fixed tendons:
+
+    * ``lift_*``   = 0.5 pitch - 0.5 ankle  (= pitch + 0.5 knee under the coupling):
+      a positive tendon target pushes the toe *down* (the leg stands taller);
+    * ``extend_*`` = 0.25 pitch - 0.5 knee + 0.25 ankle (= -0.75 knee): a positive
+      target pushes the toe *radially outward*, along the leg's 45 degree direction.
+
+    The 12 actuators are position servos (gain 1000, first-order filter with a
+    0.1 s time constant on the control), found here by name:
+    ``{yaw,lift,extend}_{front_left,front_right,back_right,back_left}`` (the model
+    lists the legs FL, FR, RR, RL; the adapter maps them to the package's LEGS
+    order FL, FR, RL, RR). Physics runs at 5 ms.
+
+Commands
+    Tendon layout (see :mod:`spinalcpg.conventions`): per leg ``[yaw, lift, extend]``,
+    values in [-1, 1]. Each channel drives exactly one actuator of its own leg:
+
+        ctrl = sign x (neutral + scale x command)        (yaw)
+        ctrl = neutral + sign x scale x command           (lift, extend)
+
+    (plus ``extend_yaw`` x the extend command on the yaw actuator, see below), with
+    the signs below, checked in simulation (``tests/test_dm_quadruped_body.py``):
+
+    * ``yaw`` + (foot away from the midline): the model's yaw joint turns every
+      leg counter-clockwise for a positive control, which splays the FL and RR
+      feet outward and the FR and RL feet inward; so the sign is +1 on FL and RR,
+      -1 on FR and RL. (Because the legs are splayed at 45 degrees, yawing a
+      foot outward also moves it rearward on a front leg and forward on a rear leg.)
+    * ``lift`` + (foot raised): -1 on every leg (a positive ``lift`` control lowers
+      the foot).
+    * ``extend`` + (foot rearward): -1 on the front legs, +1 on the rear legs (the
+      ``extend`` tendon moves the toe radially; on a front leg outward is forward,
+      on a rear leg outward is rearward). Radial motion also has a lateral part:
+      a front foot moving rearward moves toward the midline, a rear foot moving
+      rearward moves away from it.
+
+    Optionally (:attr:`DmQuadrupedProfile.extend_yaw` > 0, default 0) the extend
+    channel also turns the leg's yaw joint so that its foot moves rearward
+    (counter-clockwise on the left legs, clockwise on the right ones): the yaw
+    joint swings the toe on a 0.8 m radius, far more fore-aft reach than the
+    extend tendon's ~0.2 m, which roughly doubles the trot's speed (1.5 vs 0.8 m/s
+    in tuning) at the cost of more lateral sway and drift. The extend channel then
+    drives two actuators of its own leg (never another leg's).
+
+    The neutral offsets are in the actuator's own units and sense (the same for
+    every leg, except ``yaw_neutral``, which is mirrored: + splays every foot
+    outward), so they set a symmetric standing posture.
+
+State
+    ``state_joints`` per leg (FL, FR, RL, RR) are ``yaw_*``, ``pitch_*`` and
+    ``knee_*``, raw joint angles (rad): ``pitch`` stands for the lift channel (the
+    lift tendon is pitch + 0.5 knee; pitch + is thigh *down*, i.e. lift -) and
+    ``knee`` for the extend channel (the extend tendon is exactly -0.75 knee; knee +
+    is a shorter, radially retracted leg).
+
+Loading
+    The XML and its ``common/`` assets are read straight from the installed
+    ``dm-control`` package's files and edited like dm_control's
+    ``quadruped.make_model`` (rangefinders and the terrain height field geom
+    removed; walls, ball and target kept only with ``with_ball``), then compiled
+    with ``mujoco.MjModel.from_xml_string``. Nothing under ``dm_control`` is
+    imported: importing ``dm_control.suite`` initialises an OpenGL (GLFW) renderer,
+    which warns or fails without a display.
+"""
+
+from __future__ import annotations
+
+import importlib.util
+import os
+import xml.etree.ElementTree as ET
+from dataclasses import dataclass, fields
+
+import mujoco
+import numpy as np
+
+from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
+
+#: Physics timestep of dm_control's quadruped (s).
+DMQ_TIMESTEP: float = 0.005
+
+#: Model leg suffix for each of the package's legs.
+_LEG_SUFFIX = {"FL": "front_left", "FR": "front_right", "RL": "back_left", "RR": "back_right"}
+#: Per leg (LEGS order), per channel (yaw, lift, extend): the command sign (see the module doc).
+_SIGNS = np.array(
+    [
+        [+1.0, -1.0, -1.0],  # FL
+        [-1.0, -1.0, -1.0],  # FR
+        [-1.0, -1.0, +1.0],  # RL
+        [+1.0, -1.0, +1.0],  # RR
+    ]
+)
+#: Actuator control ranges of the model, per channel (yaw, lift, extend).
+_CTRLRANGE = {"yaw": (-1.0, 1.0), "lift": (-1.0, 1.1), "extend": (-0.8, 0.8)}
+#: Where the ball rests at reset with ``with_ball`` (m, world x and y): 3 m straight ahead.
+BALL_START_XY: tuple[float, float] = (3.0, 0.0)
+#: The ball's radius in the model (m).
+BALL_RADIUS: float = 0.15
+_WALLS = ("wall_px", "wall_py", "wall_nx", "wall_ny")
+_COMMON_ASSETS = ("materials.xml", "skybox.xml", "visual.xml")
+
+
+@dataclass(frozen=True)
+class DmQuadrupedProfile:
+    """Control settings of the dm_control quadruped adapter.
+
+    The defaults are the hand-tuned trot profile (with the trot parameters in
+    ``tests/test_dm_quadruped_body.py``: about 0.79 m/s over 10 seeds x 20 s, no falls).
+
+    Every ``*_scale`` / ``*_neutral`` pair must keep ``neutral +- scale`` inside the
+    actuator's control range (for ``yaw``: ``|neutral| + scale <= 1``), so the whole
+    command range [-1, 1] reaches the actuator unclipped.
+
+    Attributes:
+        control_dt: control period (s): how often actuator targets change. Default
+            0.01 (100 Hz; walked better in tuning than dm_control's own 0.02). Valid: a whole multiple of the 0.005 s
+            physics timestep, in [0.005, 0.1].
+        yaw_scale: yaw actuator control per unit command (the yaw servo's target is
+            in rad). Default 0.7. Valid: (0, 1].
+        yaw_neutral: yaw control at command 0, mirrored (+ splays every foot away
+            from the midline). Default -0.3 (feet 0.3 rad toward the midline, a
+            narrower stance that tracked straighter in tuning). Valid: [-0.5, 0.5].
+        lift_scale: lift tendon control per unit command (tendon-length units,
+            rad-weighted). Default 1.037. Valid: (0, 1.05].
+        lift_neutral: lift control at command 0, the model's sense (+ = feet lower,
+            taller stance). Default 0.063 (torso settles at about 0.49 m). Valid:
+            [-0.5, 0.6].
+        extend_scale: extend tendon control per unit command. Default 0.6. Valid:
+            (0, 0.8].
+        extend_neutral: extend control at command 0, the model's sense (+ = feet
+            radially farther out). Default -0.004. Valid: [-0.4, 0.4].
+        extend_yaw: yaw servo rotation per unit *extend* command (rad), turning the
+            leg so that its foot moves rearward (counter-clockwise on the left legs,
+            clockwise on the right legs). 0 makes every channel drive its own
+            actuator only; > 0 adds the yaw joint's large fore-aft reach to the
+            extend channel (see the module doc). Default 0.0. Valid: [0, 0.8], with
+            ``|yaw_neutral| + yaw_scale + extend_yaw <= 1``.
+    """
+
+    control_dt: float = 0.01
+    yaw_scale: float = 0.7
+    yaw_neutral: float = -0.3
+    lift_scale: float = 1.037
+    lift_neutral: float = 0.063
+    extend_scale: float = 0.796
+    extend_neutral: float = -0.004
+    extend_yaw: float = 0.0
+
+    def __post_init__(self) -> None:
+        limits = {
+            "yaw_scale": (0.0, 1.0, True),
+            "yaw_neutral": (-0.5, 0.5, False),
+            "lift_scale": (0.0, 1.05, True),
+            "lift_neutral": (-0.5, 0.6, False),
+            "extend_scale": (0.0, 0.8, True),
+            "extend_neutral": (-0.4, 0.4, False),
+            "extend_yaw": (0.0, 0.8, False),
+        }
+        for f in fields(self):
+            raw = getattr(self, f.name)
+            try:
+                value = float(raw)
+            except (TypeError, ValueError):
+                raise ValueError(f"{f.name} must be a number, got {raw!r}") from None
+            if not np.isfinite(value):
+                raise ValueError(f"{f.name} must be finite, got {raw!r}")
+            object.__setattr__(self, f.name, value)
+        for name, (lo, hi, lo_open) in limits.items():
+            v = getattr(self, name)
+            if (v <= lo if lo_open else v < lo) or v > hi:
+                bracket = "(" if lo_open else "["
+                raise ValueError(f"{name} must be in {bracket}{lo:g}, {hi:g}], got {v!r}")
+        for channel in TENDON_CHANNELS:
+            lo, hi = _CTRLRANGE[channel]
+            scale = getattr(self, f"{channel}_scale")
+            neutral = getattr(self, f"{channel}_neutral")
+            reach_lo, reach_hi = neutral - scale, neutral + scale
+            if channel == "yaw":  # mirrored, and the extend channel may add extend_yaw
+                reach = abs(neutral) + scale + self.extend_yaw
+                reach_lo, reach_hi = -reach, reach
+            if reach_lo < lo - 1e-9 or reach_hi > hi + 1e-9:
+                extra = " (+ extend_yaw)" if channel == "yaw" else ""
+                raise ValueError(
+                    f"{channel}_neutral +- {channel}_scale{extra} must stay in the {channel} control "
+                    f"range [{lo:g}, {hi:g}], got {channel}_neutral={neutral!r}, "
+                    f"{channel}_scale={scale!r}"
+                )
+        dt = self.control_dt
+        steps = dt / DMQ_TIMESTEP
+        if not 0.005 - 1e-12 <= dt <= 0.1 + 1e-12 or abs(steps - round(steps)) > 1e-6:
+            raise ValueError(
+                f"control_dt must be a whole multiple of the {DMQ_TIMESTEP} s physics timestep "
+                f"in [0.005, 0.1] s, got {dt!r}"
+            )
+
+
+def _suite_dir() -> str:
+    """The installed ``dm_control/suite`` folder, found without importing dm_control."""
+    spec = importlib.util.find_spec("dm_control")
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError("the dm_control quadruped needs the dm-control package (pip install dm-control)")
+    return os.path.join(list(spec.submodule_search_locations)[0], "suite")
+
+
+def dm_quadruped_xml(with_ball: bool = False) -> tuple[str, dict[str, bytes]]:
+    """The quadruped's MJCF (edited like ``quadruped.make_model``) and its assets.
+
+    Args:
+        with_ball: keep the arena's walls, ball and target (``walls_and_ball``).
+
+    Returns:
+        ``(xml, assets)`` for ``mujoco.MjModel.from_xml_string``.
+    """
+    suite = _suite_dir()
+    root = ET.parse(os.path.join(suite, "quadruped.xml")).getroot()
+
+    def remove(tag: str, name: str) -> None:
+        for parent in root.iter():
+            for child in list(parent):
+                if child.tag == tag and child.get("name") == name:
+                    parent.remove(child)
+                    return
+        raise RuntimeError(f"quadruped.xml has no <{tag} name={name!r}>")
+
+    if not with_ball:
+        for wall in _WALLS:
+            remove("geom", wall)
+        remove("body", "ball")
+        remove("site", "target")
+    remove("geom", "terrain")
+    for sensors in root.iter("sensor"):
+        for sensor in list(sensors):
+            if sensor.tag == "rangefinder":
+                sensors.remove(sensor)
+    assets = {}
+    for name in _COMMON_ASSETS:
+        with open(os.path.join(suite, "common", name), "rb") as fh:
+            assets[f"./common/{name}"] = fh.read()
+    return ET.tostring(root, encoding="unicode"), assets
+
+
+def load_dm_quadruped_model(with_ball: bool = False) -> mujoco.MjModel:
+    """Compile dm_control's quadruped (flat floor, no rangefinders; see :func:`dm_quadruped_xml`)."""
+    xml, assets = dm_quadruped_xml(with_ball)
+    return mujoco.MjModel.from_xml_string(xml, assets)
+
+
+class DmQuadrupedBody(MujocoBody):
+    """dm_control's tendon-driven quadruped, commanded per leg as [yaw, lift, extend].
+
+    Args:
+        profile: control settings (see :class:`DmQuadrupedProfile`).
+        with_ball: include the arena's walls (at +-15.7 m), target and ball (free body
+            ``ball``, qpos at :attr:`ball_qpos_adr`), the ball resting at reset at
+            :data:`BALL_START_XY`. The trunk's free joint stays ``qpos[0:7]``.
+
+    The standing pose is computed once here: the model's ``qpos0`` (legs straight
+    out, torso 0.57 m up) is dropped onto the floor with the neutral controls held
+    and settled for 2 s; every reset restores that settled, upright, motionless
+    state (with the actuator filters at the neutral controls) and then applies the
+    optional perturbation.
+    """
+
+    name = "dm-quadruped"
+    layout = "tendons"
+    joints_per_leg = 3
+    trunk_body = "torso"
+    foot_geoms = tuple(f"toe_{_LEG_SUFFIX[leg]}" for leg in LEGS)
+    state_joints = tuple(
+        f"{joint}_{_LEG_SUFFIX[leg]}" for leg in LEGS for joint in ("yaw", "pitch", "knee")
+    )
+
+    def __init__(self, profile: DmQuadrupedProfile = DmQuadrupedProfile(), with_ball: bool = False) -> None:
+        if not isinstance(profile, DmQuadrupedProfile):
+            raise ValueError(f"profile must be a DmQuadrupedProfile, got {type(profile).__name__}")
+        self.profile = profile
+        self.with_ball = bool(with_ball)
+        self.model = load_dm_quadruped_model(self.with_ball)
+        self.control_dt = profile.control_dt
+        m = self.model
+
+        act_names = [f"{ch}_{_LEG_SUFFIX[leg]}" for leg in LEGS for ch in TENDON_CHANNELS]
+        act_ids = []
+        for n in act_names:
+            idx = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, n)
+            if idx < 0:
+                raise ValueError(f"the model has no actuator named {n!r}")
+            act_ids.append(idx)
+        #: Actuator names in command layout (FL yaw, FL lift, FL extend, FR yaw, ...).
+        self.actuator_names: tuple[str, ...] = tuple(act_names)
+        self._act_idx = np.array(act_ids, dtype=np.intp)
+        if len(act_ids) != m.nu:
+            raise ValueError(f"expected {len(act_ids)} actuators, the model has {m.nu}")
+        scale = np.array([profile.yaw_scale, profile.lift_scale, profile.extend_scale])
+        neutral = np.array([profile.yaw_neutral, profile.lift_neutral, profile.extend_neutral])
+        bias = np.tile(neutral, (len(LEGS), 1))
+        bias[:, 0] *= _SIGNS[:, 0]  # yaw neutral is mirrored
+        # ctrl = _bias + _mix @ command, both in the model's actuator order.
+        mix = np.zeros((m.nu, len(act_ids)))
+        for leg in range(len(LEGS)):
+            for ch in range(3):
+                k = 3 * leg + ch
+                mix[act_ids[k], k] = _SIGNS[leg, ch] * scale[ch]
+            # extend command -> yaw rotation moving the foot rearward (CCW on the left).
+            mix[act_ids[3 * leg], 3 * leg + 2] = LEG_SIDE[leg] * profile.extend_yaw
+        self._mix = mix
+        self._bias = np.empty(m.nu)
+        self._bias[self._act_idx] = bias.ravel()
+
+        #: qpos address of the ball's free joint (x, y, z, quaternion), or None without it.
+        self.ball_qpos_adr: int | None = None
+        if self.with_ball:
+            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "ball_root")
+            self.ball_qpos_adr = int(m.jnt_qposadr[jid])
+        self._settled_qpos = self._settle()
+        self._finish_init()
+
+    # -- MujocoBody hooks --------------------------------------------------------------
+    def _ctrl_from_command(self, command: np.ndarray) -> None:
+        np.dot(self._mix, command, out=self.data.ctrl)
+        self.data.ctrl += self._bias
+
+    def _reset_pose(self) -> None:
+        m, d = self.model, self.data
+        mujoco.mj_resetData(m, d)
+        d.qpos[:] = self._settled_qpos
+        d.act[:] = self._bias  # actuator filters already at the neutral controls
+        d.ctrl[:] = self._bias
+
+    # -- helpers -----------------------------------------------------------------------
+    def _settle(self, seconds: float = 2.0) -> np.ndarray:
+        """Drop ``qpos0`` onto the floor with the neutral controls held; the settled qpos."""
+        m = self.model
+        d = mujoco.MjData(m)
+        d.ctrl[:] = self._bias
+        d.act[:] = self._bias
+        if self.with_ball:  # the XML drops it from 3 m onto the trunk; rest it ahead instead
+            d.qpos[self.ball_qpos_adr : self.ball_qpos_adr + 3] = (*BALL_START_XY, BALL_RADIUS)
+        for _ in range(int(round(seconds / m.opt.timestep))):
+            mujoco.mj_step(m, d)
+        qpos = d.qpos.copy()
+        # Keep the settled heading exactly along +x and centred on the origin.
+        qpos[0:2] = 0.0
+        w, z = qpos[3], qpos[6]
+        norm = np.hypot(w, z)
+        if norm > 0:  # remove any residual yaw: keep only roll/pitch (tiny anyway)
+            q = qpos[3:7].copy()
+            unyaw = np.array([w / norm, 0.0, 0.0, -z / norm])
+            mujoco.mju_mulQuat(qpos[3:7], unyaw, q)
+        return qpos

@@ -1,0 +1,61 @@
+import json
+import subprocess
+import sys
+
+import pytest
+
+pytest.importorskip("mujoco_menagerie")
+
+from spinalcpg.tools.cli import main  # noqa: E402
+
+WALK_KEYS = {
+    "mean_forward_speed_mps", "distance_m", "falls", "lateral_drift_m", "heading_change_deg",
+    "cost_of_transport", "steps_per_second", "max_distance_m", "path_length_m", "duty_factor",
+    "time_to_first_fall_s", "duration_s", "seed", "robot",
+}
+
+
+def test_walk_json_has_the_documented_keys(tmp_path, capsys):
+    out = tmp_path / "walk.json"
+    assert main(["walk", "--seconds", "2", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert WALK_KEYS <= set(doc)
+    assert doc["robot"] == "go2" and doc["falls"] == 0 and doc["mean_forward_speed_mps"] > 0.5
+    printed = capsys.readouterr().out
+    assert "mean forward speed" in printed and "falls" in printed
+
+
+def test_walk_several_seeds(tmp_path, capsys):
+    assert main(["walk", "--seconds", "1", "--seeds", "2"]) == 0
+    assert "0 in 2 runs" in capsys.readouterr().out
+
+
+@pytest.mark.parametrize(
+    ("args", "message"),
+    [
+        (["walk", "--robot", "hexapod"], "robot must be one of"),
+        (["walk", "--gait", "canter"], "gait must be one of"),
+        (["walk", "--config", "/nonexistent/cfg.json"], "cannot read"),
+        (["walk", "--seconds", "-1"], "seconds"),
+    ],
+)
+def test_errors_are_one_line_and_exit_2(args, message):
+    proc = subprocess.run([sys.executable, "-m", "spinalcpg", *args], capture_output=True, text=True)
+    assert proc.returncode == 2
+    assert message in proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert len(proc.stderr.strip().splitlines()) == 1
+
+
+def test_bad_config_file_names_the_field(tmp_path):
+    bad = tmp_path / "cfg.json"
+    bad.write_text(json.dumps({"base_frequency": "fast"}))
+    proc = subprocess.run([sys.executable, "-m", "spinalcpg", "walk", "--config", str(bad)],
+                          capture_output=True, text=True)
+    assert proc.returncode == 2 and "base_frequency" in proc.stderr
+
+
+def test_protocol_runs_and_prints_the_reference(capsys):
+    assert main(["protocol", "--seconds", "1", "--seeds", "2"]) == 0
+    out = capsys.readouterr().out
+    assert "40.73" in out and "45.15" in out
