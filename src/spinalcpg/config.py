@@ -70,9 +70,12 @@ class SpinalCPGConfig:
     Steering (reticulospinal model), + turns right
         steering_stride_gain: relative change of the hip amplitude per unit
             steering, longer on the outer side, shorter on the inner [-, [0, 1]];
-            default 0.5.
+            default 0.3.
         steering_abd_gain: amplitude of the stance-phase lateral foot sweep that
-            yaws the trunk, per unit steering [-, [0, 1]]; default 0.2.
+            yaws the trunk, per unit steering [-, [0, 1]]; default 0.3.
+        (0.3 and 0.3 turn both robots, walking and trotting, with a yaw rate that
+        falls strictly from steering -1 to +1 and no falls; measured by
+        ``benchmarks/bench_steering.py``.)
 
     CPG weight schedule (``get_cpg_weight``)
         cpg_weight_start: weight at step 0 [-, [0, 1]]; default 0.8.
@@ -97,8 +100,8 @@ class SpinalCPGConfig:
     base_amplitude: float = _param(0.30, "-", 0.0, 2.0, "amplitude at birth")
     max_amplitude: float = _param(0.70, "-", 0.0, 2.0, "mature amplitude")
     maturation_steps: int = _param(5000, "steps", 0, 10**12, "maturation ramp", integer=True)
-    steering_stride_gain: float = _param(0.5, "-", 0.0, 1.0, "stride asymmetry per steering")
-    steering_abd_gain: float = _param(0.2, "-", 0.0, 1.0, "lateral sweep per steering")
+    steering_stride_gain: float = _param(0.3, "-", 0.0, 1.0, "stride asymmetry per steering")
+    steering_abd_gain: float = _param(0.3, "-", 0.0, 1.0, "lateral sweep per steering")
     cpg_weight_start: float = _param(0.8, "-", 0.0, 1.0, "CPG weight at step 0")
     cpg_weight_end: float = _param(0.2, "-", 0.0, 1.0, "CPG weight after the fade")
     cpg_weight_fade_steps: int = _param(200000, "steps", 0, 10**12, "CPG weight fade", integer=True)

@@ -259,8 +259,9 @@ class DmQuadrupedBody(MujocoBody):
     Args:
         profile: control settings (see :class:`DmQuadrupedProfile`).
         with_ball: include the arena's walls (at +-15.7 m), target and ball (free body
-            ``ball``, qpos at :attr:`ball_qpos_adr`), the ball resting at reset at
-            :data:`BALL_START_XY`. The trunk's free joint stays ``qpos[0:7]``.
+            ``ball``, qpos at :attr:`ball_qpos_adr`). The trunk's free joint stays ``qpos[0:7]``.
+        ball_xy: where the ball rests at every reset with ``with_ball`` (m, world x, y);
+            default :data:`BALL_START_XY`, 3 m straight ahead.
 
     The standing pose is computed once here: the model's ``qpos0`` (legs straight
     out, torso 0.57 m up) is dropped onto the floor with the neutral controls held
@@ -278,9 +279,21 @@ class DmQuadrupedBody(MujocoBody):
         f"{joint}_{_LEG_SUFFIX[leg]}" for leg in LEGS for joint in ("yaw", "pitch", "knee")
     )
 
-    def __init__(self, profile: DmQuadrupedProfile = DmQuadrupedProfile(), with_ball: bool = False) -> None:
+    def __init__(
+        self,
+        profile: DmQuadrupedProfile = DmQuadrupedProfile(),
+        with_ball: bool = False,
+        ball_xy: tuple[float, float] = BALL_START_XY,
+    ) -> None:
         if not isinstance(profile, DmQuadrupedProfile):
             raise ValueError(f"profile must be a DmQuadrupedProfile, got {type(profile).__name__}")
+        try:
+            ball_x, ball_y = (float(v) for v in ball_xy)
+        except (TypeError, ValueError):
+            raise ValueError(f"ball_xy must be two numbers (m), got {ball_xy!r}") from None
+        if not (np.isfinite(ball_x) and np.isfinite(ball_y)):
+            raise ValueError(f"ball_xy must be finite, got {ball_xy!r}")
+        self.ball_xy = (ball_x, ball_y)
         self.profile = profile
         self.with_ball = bool(with_ball)
         self.model = load_dm_quadruped_model(self.with_ball)
@@ -343,7 +356,7 @@ class DmQuadrupedBody(MujocoBody):
         d.ctrl[:] = self._bias
         d.act[:] = self._bias
         if self.with_ball:  # the XML drops it from 3 m onto the trunk; rest it ahead instead
-            d.qpos[self.ball_qpos_adr : self.ball_qpos_adr + 3] = (*BALL_START_XY, BALL_RADIUS)
+            d.qpos[self.ball_qpos_adr : self.ball_qpos_adr + 3] = (*self.ball_xy, BALL_RADIUS)
         for _ in range(int(round(seconds / m.opt.timestep))):
             mujoco.mj_step(m, d)
         qpos = d.qpos.copy()

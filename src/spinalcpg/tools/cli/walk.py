@@ -8,6 +8,8 @@ from __future__ import annotations
 import argparse
 import contextlib
 
+from tqdm import tqdm
+
 from spinalcpg.simulation.rollout import Descending, run_rollout
 from spinalcpg.tools.cli.common import add_robot_options, build, print_summary, result_json, write_json
 
@@ -39,15 +41,18 @@ def run(args) -> int:
         video = VideoRecorder(body, args.video, fps=args.fps, width=width, height=height,
                               duration_s=args.seconds)
     results = []
+    seeds = range(args.seed, args.seed + args.seeds)
+    if args.seeds > 1:  # one bar over the seeds; a bar inside a rollout only for a single long one
+        seeds = tqdm(seeds, desc=f"{body.name} walk", unit="seed")
     with video or contextlib.nullcontext():
-        for seed in range(args.seed, args.seed + args.seeds):
+        for seed in seeds:
             first = seed == args.seed
             results.append(run_rollout(
                 body, cpg, args.seconds, seed,
                 descending=Descending(steering=args.steering),
                 perturbation=args.perturbation,
                 record=args.plot is not None and first,
-                progress=video is None and args.seconds * args.seeds >= 60.0,
+                progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
                 on_step=video if first else None,
             ))
     gait = args.gait or "trot"
