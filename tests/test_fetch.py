@@ -115,5 +115,6 @@ def test_go2_reaches_a_ball_and_brakes_by_it(tmp_path, capsys):
 
 
 def test_without_the_brake_the_go2_runs_the_ball_over():
-    result = run_fetch("go2", (3.0, 0.0), default_config("go2", "trot")[0], seconds=5.0, brake=False)
+    config, meta = default_config("go2", "trot")
+    result = run_fetch("go2", (3.0, 0.0), config, seconds=5.0, brake=False, body_profile=meta.get("body_profile"))
     assert result.reached and result.ball_pushed_m > 1.0 and not result.brake

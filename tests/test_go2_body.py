@@ -15,15 +15,10 @@ pytest.importorskip("mujoco_menagerie")
 
 from spinalcpg.bodies.go2 import Go2Body, Go2Profile, load_go2_model  # noqa: E402
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS, command_index  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.presets import default_config  # noqa: E402
+from spinalcpg.presets import make_walker  # noqa: E402
 from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
 
-TUNED_PROFILE = Go2Profile()  # the shipped defaults: kp 150, kd 2.5, 100 Hz, scales 0.3/0.6/0.6
-
-
-def shipped_cpg(gait: str = "trot") -> SpinalCPG:
-    return SpinalCPG(12, 3, default_config("go2", gait)[0])
+TUNED_PROFILE = Go2Profile()  # the defaults: kp 150, kd 2.5, 100 Hz, scales 0.3/0.6/0.6
 
 
 @pytest.fixture(scope="module")
@@ -37,8 +32,8 @@ def go2_model():
 
 
 def test_trots_forward_without_falling(go2_model):
-    body = Go2Body(TUNED_PROFILE, model=go2_model)
-    result = run_rollout(body, shipped_cpg(), 5.0, seed=0, perturbation=0.5)
+    body, cpg = make_walker("go2", "trot", model=go2_model)  # the shipped trot on its own profile
+    result = run_rollout(body, cpg, 5.0, seed=0, perturbation=0.5)
     assert result.falls == 0
     assert result.mean_forward_speed_mps > 1.0, result
     assert result.lateral_drift_m < 0.05 * result.distance_m
@@ -156,8 +151,8 @@ def test_missing_model_gives_a_clear_error(tmp_path, monkeypatch):
 
 def test_same_seed_same_trajectory(go2_model):
     def run(seed):
-        result = run_rollout(Go2Body(TUNED_PROFILE, model=go2_model), shipped_cpg(), 1.0, seed,
-                             perturbation=0.5, record=True)
+        body, cpg = make_walker("go2", "trot", model=go2_model)
+        result = run_rollout(body, cpg, 1.0, seed, perturbation=0.5, record=True)
         doc = result.to_dict()
         doc.pop("steps_per_second")  # wall-clock, not simulation
         return doc, result.trace.position

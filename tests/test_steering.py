@@ -25,7 +25,7 @@ GO2_STRIDE_S = 1.0 / 3.5
 
 @pytest.fixture(scope="module")
 def go2():
-    return make_body("go2")
+    return make_body("go2", profile=default_config("go2", "trot")[1].get("body_profile"))
 
 
 @pytest.fixture(scope="module")

@@ -3,6 +3,11 @@
 Files live in ``spinalcpg/data/<robot>_<gait>.json`` (our cpg_config format,
 with their provenance in the metadata). :func:`default_config` is what
 ``spinalcpg walk`` uses when no ``--config`` is given.
+
+Each shipped config was tuned or evolved together with a body profile (PD
+gains, joint scales), stored in its metadata as ``body_profile``: a config
+belongs with its profile, so build the pair with :func:`make_walker` (or pass
+``profile=metadata["body_profile"]`` to :func:`spinalcpg.bodies.make_body`).
 """
 
 from __future__ import annotations
@@ -11,9 +16,10 @@ import dataclasses
 from importlib import resources
 from pathlib import Path
 
-from spinalcpg.bodies import ROBOTS
+from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
 from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.config_io import load_cpg_config
+from spinalcpg.cpg import SpinalCPG
 from spinalcpg.gaits import gait_offsets
 
 
@@ -55,3 +61,19 @@ def default_config(robot: str, gait: str = "trot") -> tuple[SpinalCPGConfig, dic
     config, meta = load_cpg_config(trot)
     config = dataclasses.replace(config, phase_offsets=tuple(float(o) for o in offsets))
     return config, {**meta, "derived_from": f"{robot}_trot", "gait": gait}
+
+
+def make_walker(robot: str, gait: str = "trot", **body_kwargs) -> tuple[MujocoBody, SpinalCPG]:
+    """The body and CPG of the shipped configuration for ``robot`` and ``gait``, matched.
+
+    The body gets the profile stored with the config (``metadata["body_profile"]``),
+    the CPG the config and the body's layout.
+
+    Args:
+        robot: ``"go2"`` or ``"dm-quadruped"``.
+        gait: a gait name (see :func:`default_config`).
+        **body_kwargs: further arguments of the body adapter (e.g. ``model=`` for a scene).
+    """
+    config, meta = default_config(robot, gait)
+    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    return body, SpinalCPG(body.n_commands, body.joints_per_leg, config)
