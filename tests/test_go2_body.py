@@ -5,30 +5,18 @@ Needs mujoco, mujoco-menagerie and the Go2 model (set MENAGERIE_ROOT to an offli
 
 from __future__ import annotations
 
-import os
-
 import numpy as np
 import pytest
 
 mujoco = pytest.importorskip("mujoco")
 pytest.importorskip("mujoco_menagerie")
 
-from spinalcpg.bodies.go2 import Go2Body, Go2Profile, load_go2_model  # noqa: E402
+from spinalcpg.bodies.go2 import Go2Body, Go2Profile  # noqa: E402
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS, command_index  # noqa: E402
 from spinalcpg.presets import make_walker  # noqa: E402
 from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
 
 TUNED_PROFILE = Go2Profile()  # the defaults: kp 150, kd 2.5, 100 Hz, scales 0.3/0.6/0.6
-
-
-@pytest.fixture(scope="module")
-def go2_model():
-    try:
-        return load_go2_model()
-    except RuntimeError as exc:
-        if not os.environ.get("MENAGERIE_ROOT"):
-            pytest.skip(f"Go2 model unavailable and MENAGERIE_ROOT unset: {exc}")
-        raise
 
 
 def test_trots_forward_without_falling(go2_model):

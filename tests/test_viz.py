@@ -18,7 +18,7 @@ pytest.importorskip("mujoco_menagerie")
 pytest.importorskip("matplotlib")
 imageio = pytest.importorskip("imageio.v3")
 
-from spinalcpg.bodies.go2 import Go2Body, load_go2_model  # noqa: E402
+from spinalcpg.bodies.go2 import Go2Body  # noqa: E402
 from spinalcpg.cpg import SpinalCPG  # noqa: E402
 from spinalcpg.gaits import GAITS  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
@@ -30,16 +30,6 @@ from spinalcpg.viz.plots import PANEL_TITLES, plot_rollout  # noqa: E402
 from spinalcpg.viz.video import VideoRecorder, parse_resolution  # noqa: E402
 
 SMALL = {"width": 96, "height": 72, "shadows": False}  # fast frames for the tests
-
-
-@pytest.fixture(scope="module")
-def go2_model():
-    try:
-        return load_go2_model()
-    except RuntimeError as exc:
-        if not os.environ.get("MENAGERIE_ROOT"):
-            pytest.skip(f"Go2 model unavailable and MENAGERIE_ROOT unset: {exc}")
-        raise
 
 
 @pytest.fixture
