@@ -1,0 +1,98 @@
+"""The competence gate's handover: an actor learns online on the Go2 for 150k control steps.
+
+Reproduces the issue's figures and writes the learning curve (PNG) and the data (JSON):
+
+* ``--actor snn`` (default): at the end w <= 0.45, and over the last 50k steps
+  >= 80 % of the CPG-only speed and 0 falls;
+* ``--actor zero`` / ``--actor random`` (``--steps 50000``): w >= 0.85 throughout;
+* ``--actor cpg-copy``: w reaches its floor (0.4) without falls.
+
+``--actor-speed`` instead measures the spiking actor's act + learn rate on one core
+(CPU time, no physics).
+
+    python benchmarks/bench_handover.py --steps 150000 --seed 0 --out /tmp/handover
+"""
+
+from __future__ import annotations
+
+import argparse
+import time
+
+import numpy as np
+from tqdm import tqdm
+
+from spinalcpg.tools.actors.learning import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
+from spinalcpg.tools.cli.common import write_json
+from spinalcpg.tools.cli.learn import print_final
+
+#: Figures the issue asks for.
+MAX_FINAL_WEIGHT = 0.45
+MIN_SPEED_FRACTION = 0.8
+MIN_UNEARNED_WEIGHT = 0.85
+
+
+def actor_speed(steps: int) -> float:
+    """Spiking actor act + learn calls per CPU second on recorded Go2 observations."""
+    from spinalcpg.simulation.rollout import run_rollout
+    from spinalcpg.tools.actors.base import ActorObservation
+    from spinalcpg.tools.actors.snn import SpikingActor
+    from spinalcpg.tools.cli.common import build
+
+    body, cpg, _ = build("go2", None, None)
+    trace = run_rollout(body, cpg, 2.0, 0, record=True).trace
+    state = body.state()
+    actor = SpikingActor(body.n_commands, body.control_dt)
+    obs = [ActorObservation(state, trace.phases[k], trace.cpg_commands[k], 0.9, body.standing_height, 0.0)
+           for k in range(len(trace.phases))]
+    t0 = time.process_time()
+    for k in range(steps):
+        o = obs[k % len(obs)]
+        actor.act(o)
+        actor.learn(1.0, o.cpg_command)
+    rate = steps / (time.process_time() - t0)
+    print(f"spiking actor: {actor.n_neurons} neurons ({actor.n_inputs} input, {actor.n_outputs} output), "
+          f"{actor.weights.size} plastic synapses, {actor.substeps} updates per control step")
+    print(f"  act + learn: {rate:,.0f} control steps per CPU second (one core)")
+    return rate
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--actor", default="snn", choices=ACTORS)
+    p.add_argument("--robot", default="go2")
+    p.add_argument("--steps", type=int, default=150_000)
+    p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--config", default=None, metavar="FILE", help="cpg_config.json (default: the shipped Go2 trot)")
+    p.add_argument("--out", default="handover", help="output prefix: OUT.png and OUT.json (default handover)")
+    p.add_argument("--actor-speed", action="store_true", help="only measure the spiking actor's speed")
+    args = p.parse_args()
+    if args.actor_speed:
+        actor_speed(20_000)
+        return 0
+    print(f"bench_handover: {args.robot}, {args.actor}, {args.steps} steps, seed {args.seed}, "
+          f"config {args.config or 'shipped'}")
+    print(ROW_HEADER)
+    result = run_learning(args.robot, args.actor, args.steps, args.seed, config_path=args.config,
+                          on_row=lambda r: tqdm.write(format_row(r)))
+    print_final(result)
+    weights = np.array([h.cpg_weight for h in result.history])
+    if args.actor in ("zero", "random"):
+        ok = bool(weights.min() >= MIN_UNEARNED_WEIGHT)
+        print(f"  lowest w {weights.min():.3f} (must stay >= {MIN_UNEARNED_WEIGHT}): {'PASS' if ok else 'FAIL'}")
+    elif args.actor == "cpg-copy":
+        ok = result.final_cpg_weight <= 0.4 + 1e-3 and result.falls == 0
+        print(f"  w at the end {result.final_cpg_weight:.4f} (floor 0.4), falls {result.falls}: "
+              f"{'PASS' if ok else 'FAIL'}")
+    else:
+        ok = (result.final_cpg_weight <= MAX_FINAL_WEIGHT and result.final_speed_fraction >= MIN_SPEED_FRACTION
+              and result.final_falls == 0)
+        print(f"  w <= {MAX_FINAL_WEIGHT}, speed >= {100 * MIN_SPEED_FRACTION:.0f} % of CPG only, 0 falls "
+              f"in the last {result.final_steps} steps: {'PASS' if ok else 'FAIL'}")
+    plot_learning_curve(result, f"{args.out}.png")
+    write_json(f"{args.out}.json", result.to_dict())
+    print(f"  curve {args.out}.png, data {args.out}.json")
+    return 0 if ok else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())

@@ -1,0 +1,130 @@
+"""Actors behind the competence gate on the Go2: who earns competence, and the spiking actor's rule."""
+
+import numpy as np
+import pytest
+
+from spinalcpg.modulation.competence import CompetenceEstimator, RateLimitedGate
+from spinalcpg.modulation.heading import HeadingController
+from spinalcpg.simulation.rollout import run_rollout
+from spinalcpg.tools.actors import CPGCopyActor, RandomActor, SpikingActor, SpikingActorConfig, ZeroActor
+from spinalcpg.tools.actors.base import ActorObservation, observation_size
+from spinalcpg.tools.actors.gated import ActorGate, GatedMotor, check_command
+from spinalcpg.tools.cli.common import build
+
+#: Go2 trot speed is about 1.6 m/s; the tools ask for 80 % of it.
+TARGET_SPEED = 1.3
+SECONDS = 15.0
+
+
+@pytest.fixture(scope="module")
+def go2():
+    return build("go2", None, None)[:2]
+
+
+def _run(go2, actor):
+    """A short run with a fast estimator (3 s time constant) and gate (0.05/s)."""
+    body, cpg = go2
+    gate = ActorGate(CompetenceEstimator(TARGET_SPEED, body.control_dt, time_constant_s=3.0),
+                     RateLimitedGate(max_fall_per_s=0.05))
+    motor = GatedMotor(actor, cpg, body, gate)
+    result = run_rollout(body, cpg, SECONDS, 0, motor=motor, descending=HeadingController(), perturbation=0.5,
+                         auto_reset=True, record=True)
+    return gate, result
+
+
+def test_zero_and_random_actors_earn_no_competence(go2):
+    for actor in (ZeroActor(12), RandomActor(12, seed=1)):
+        gate, result = _run(go2, actor)
+        assert gate.competence == 0.0, type(actor).__name__
+        assert np.all(result.trace.cpg_weight >= 0.85)
+        # the CPG alone still walks the robot: the reference's gate would have handed over here
+        assert result.mean_forward_speed_mps > 1.0
+
+
+def test_a_cpg_copy_earns_the_floor_without_falls(go2):
+    gate, result = _run(go2, CPGCopyActor(12))
+    assert result.falls == 0
+    assert gate.competence > 0.95
+    assert result.trace.cpg_weight[-1] == pytest.approx(0.4, abs=0.01)
+    assert np.all(np.abs(np.diff(result.trace.cpg_weight)) <= 0.05 * 0.01 + 1e-12)  # never jumps
+
+
+def _obs(go2, phases=None):
+    body, cpg = go2
+    state = body.reset()
+    cmd = cpg.compute(body.control_dt)
+    return ActorObservation(state, cpg.phases if phases is None else phases, cmd, 0.9, body.standing_height, 0.0)
+
+
+def test_spiking_actor_commands_are_finite_and_in_range(go2):
+    actor = SpikingActor(12, 0.01)
+    assert 200 <= actor.n_neurons <= 1000
+    obs = _obs(go2)
+    assert obs.vector().shape == (observation_size(12),)
+    for _ in range(50):
+        a = actor.act(obs)
+        actor.learn(1.0, obs.cpg_command)
+        assert a.shape == (12,) and np.all(np.isfinite(a)) and np.all(np.abs(a) <= 1.0)
+
+
+def test_untrained_spiking_actor_proposes_about_zero(go2):
+    actor = SpikingActor(12, 0.01)
+    obs = _obs(go2)
+    commands = np.array([actor.act(obs) for _ in range(200)])
+    assert np.abs(commands[50:].mean(axis=0)).max() < 0.1
+
+
+def _eligible_actor():
+    """An actor with a known positive slow eligibility trace and no motor-error term."""
+    actor = SpikingActor(12, 0.01, SpikingActorConfig(error_rate=0.0, reward_rate=1e-3,
+                                                         reward_interval_s=0.01))
+    actor.traces[1] = 1.0
+    actor.learn(1.0, np.zeros(12))  # sets the reward baseline to 1.0
+    actor.weights[:] = 0.0
+    return actor
+
+
+def test_dopamine_changes_weights_in_the_sign_of_the_reward():
+    better = _eligible_actor()
+    better.learn(2.0, np.zeros(12))  # reward above its running mean
+    worse = _eligible_actor()
+    worse.learn(0.0, np.zeros(12))  # below
+    assert np.all(better.weights > 0) and np.all(worse.weights < 0)
+    same = _eligible_actor()
+    same.learn(1.0, np.zeros(12))
+    assert np.all(same.weights == 0)
+
+
+def test_motor_error_moves_the_command_toward_the_executed_one():
+    actor = SpikingActor(12, 0.01, SpikingActorConfig(reward_rate=0.0))
+    actor.traces[0] = 1.0
+    actor.command = np.zeros(12)
+    motor = np.zeros(12)
+    motor[3], motor[5] = 0.5, -0.5
+    actor.learn(1.0, motor)
+    pool = actor.config.pool_size
+    assert np.all(actor.weights[:, 3 * pool:4 * pool] > 0)
+    assert np.all(actor.weights[:, 5 * pool:6 * pool] < 0)
+    assert np.all(actor.weights[:, :3 * pool] == 0)
+
+
+def test_spiking_actor_learns_the_walking_command(go2):
+    """Behind a gate frozen at w = 0.9, 20 s of learning take the agreement from ~0 to over 0.5."""
+    body, cpg = go2
+    actor = SpikingActor(12, body.control_dt)
+    gate = ActorGate(CompetenceEstimator(TARGET_SPEED, body.control_dt), RateLimitedGate(max_fall_per_s=1e-9))
+    motor = GatedMotor(actor, cpg, body, gate)
+    run_rollout(body, cpg, 20.0, 0, motor=motor, descending=HeadingController(), perturbation=0.5)
+    first, last = gate.history[2].agreement, np.mean([h.agreement for h in gate.history[-5:]])
+    assert last > 0.5 > 0.2 > first
+
+
+def test_bad_actor_commands_are_rejected():
+    with pytest.raises(ValueError, match="actor command"):
+        check_command(np.full(12, np.nan), 12)
+    with pytest.raises(ValueError, match="shape"):
+        check_command(np.zeros(3), 12)
+    with pytest.raises(ValueError, match="control_dt"):
+        SpikingActor(12, 0.0123)
+    with pytest.raises(ValueError, match="pool_size"):
+        SpikingActorConfig(pool_size=0)

@@ -1,0 +1,73 @@
+"""The Gymnasium environments: registration, the env checker, and PPO from Stable-Baselines3."""
+
+import gymnasium as gym
+import numpy as np
+import pytest
+from gymnasium.utils.env_checker import check_env
+
+import spinalcpg.tools.envs  # noqa: F401  (registers the ids)
+from spinalcpg.tools.actors.base import observation_size
+from spinalcpg.tools.envs import ENV_IDS
+
+#: Skip the CPG-only speed measurement at construction (about 0.8 x the Go2 trot).
+TARGET_SPEED = 1.3
+
+
+@pytest.fixture(scope="module")
+def go2_env():
+    env = gym.make("spinalcpg/Go2-v0", target_speed_mps=TARGET_SPEED)
+    yield env
+    env.close()
+
+
+def test_ids_are_registered():
+    for env_id in ENV_IDS:
+        assert env_id in gym.registry
+
+
+def test_go2_env_passes_the_env_checker(go2_env):
+    check_env(go2_env.unwrapped, skip_render_check=True)
+
+
+def test_dm_quadruped_env_passes_the_env_checker():
+    env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=0.5)
+    check_env(env.unwrapped, skip_render_check=True)
+    assert env.observation_space.shape == (observation_size(12),)
+
+
+def test_go2_env_spaces_reward_and_gate(go2_env):
+    env = go2_env
+    assert env.action_space.shape == (12,)
+    assert env.observation_space.shape == (observation_size(12),)
+    obs, info = env.reset(seed=3)
+    assert info["cpg_weight"] == pytest.approx(0.9) and info["competence"] == 0.0
+    rewards = []
+    for _ in range(300):
+        obs, reward, terminated, truncated, info = env.step(np.zeros(12, dtype=np.float32))
+        rewards.append(reward)
+        assert not terminated
+    # the CPG walks the robot, but a zero actor earns no competence and w stays at 0.9
+    assert np.mean(rewards[100:]) > 1.0
+    assert info["competence"] == 0.0 and info["cpg_weight"] == pytest.approx(0.9)
+    with pytest.raises(ValueError, match="action"):
+        env.step(np.full(12, np.nan, dtype=np.float32))
+
+
+def test_go2_env_is_truncated_at_its_time_limit(go2_env):
+    go2_env.reset(seed=0)
+    cpg_copy = go2_env.unwrapped
+    for _ in range(1000):
+        _, _, terminated, truncated, info = go2_env.step(cpg_copy._cpg_command.astype(np.float32))
+        assert not terminated
+    assert truncated and info["competence"] > 0.3  # a CPG copy earns 1 - exp(-10 s / 20 s) in 10 s
+
+
+def test_ppo_trains_on_the_go2_env(go2_env):
+    sb3 = pytest.importorskip("stable_baselines3")
+    import torch
+
+    torch.set_num_threads(1)
+    model = sb3.PPO("MlpPolicy", go2_env, n_steps=1000, batch_size=250, n_epochs=1, seed=0, device="cpu")
+    model.learn(total_timesteps=2000)
+    action, _ = model.predict(go2_env.reset(seed=1)[0], deterministic=True)
+    assert action.shape == (12,) and np.all(np.isfinite(action))
