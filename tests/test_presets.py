@@ -5,17 +5,34 @@ pytest.importorskip("mujoco_menagerie")
 from spinalcpg.bodies import make_body  # noqa: E402
 from spinalcpg.cpg import SpinalCPG  # noqa: E402
 from spinalcpg.gaits import GAITS, gait_name  # noqa: E402
-from spinalcpg.presets import default_config, preset_path, shipped_presets  # noqa: E402
+from spinalcpg.presets import (  # noqa: E402
+    MANEUVERING_VARIANT,
+    default_config,
+    maneuvering_variant,
+    preset_path,
+    shipped_presets,
+)
 from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
 
 
-def test_every_robot_ships_a_trot_with_provenance():
+def test_every_robot_ships_a_trot_with_provenance_and_its_body_profile():
     shipped = shipped_presets()
-    assert ("go2", "trot") in shipped and ("dm-quadruped", "trot") in shipped
-    for robot, gait in shipped:
-        config, meta = default_config(robot, gait)
+    assert ("go2", "trot", None) in shipped and ("dm-quadruped", "trot", None) in shipped
+    assert ("go2", "trot", "handtuned") in shipped
+    for robot, gait, variant in shipped:
+        config, meta = default_config(robot, gait, variant)
         assert gait_name(config.phase_offsets) == gait
         assert meta["provenance"]["robot"] == robot and meta["provenance"]["gait"] == gait
+        assert "body_profile" in meta  # a config always travels with the profile it was tuned on
+        make_body(robot, profile=meta["body_profile"])  # and the profile is valid
+
+
+def test_fetch_and_learn_prefer_the_maneuvering_variant_where_shipped():
+    assert maneuvering_variant("go2") == MANEUVERING_VARIANT
+    assert maneuvering_variant("go2", "walk") == MANEUVERING_VARIANT  # derived from its trot
+    assert maneuvering_variant("dm-quadruped") is None
+    with pytest.raises(ValueError, match="variant 'nimble'"):
+        default_config("go2", "trot", "nimble")
 
 
 def test_other_gaits_derive_from_the_trot():
@@ -28,9 +45,9 @@ def test_other_gaits_derive_from_the_trot():
         default_config("go2", "canter")
 
 
-@pytest.mark.parametrize("robot", ["go2", "dm-quadruped"])
-def test_shipped_trot_walks_forward_from_the_first_step(robot):
-    config, meta = default_config(robot, "trot")
+@pytest.mark.parametrize(("robot", "variant"), [("go2", None), ("go2", "handtuned"), ("dm-quadruped", None)])
+def test_shipped_trot_walks_forward_from_the_first_step(robot, variant):
+    config, meta = default_config(robot, "trot", variant)
     body = make_body(robot, profile=meta.get("body_profile"))
     result = run_rollout(body, SpinalCPG(body.n_commands, body.joints_per_leg, config), 4.0, seed=1,
                          perturbation=0.5)

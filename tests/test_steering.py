@@ -19,8 +19,8 @@ from spinalcpg.modulation.heading import (  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
 from spinalcpg.simulation.rollout import Descending, run_rollout  # noqa: E402
 
-#: Strides per second of the shipped Go2 trot; heading is averaged over whole strides.
-GO2_STRIDE_S = 1.0 / 3.5
+#: Stride period of the shipped Go2 trot (s); heading is averaged over whole strides.
+GO2_STRIDE_S = 1.0 / default_config("go2", "trot")[0].frequency
 
 
 @pytest.fixture(scope="module")

@@ -22,48 +22,67 @@ from spinalcpg.config_io import load_cpg_config
 from spinalcpg.cpg import SpinalCPG
 from spinalcpg.gaits import gait_offsets
 
+#: The variant ``fetch`` and ``learn`` prefer where a robot ships it: the hand-tuned Go2 trot
+#: (1.66 m/s), which turns and brakes reliably, where the evolved trot was selected for
+#: straight-line speed and efficiency and falls in hard turns.
+MANEUVERING_VARIANT = "handtuned"
 
-def preset_path(robot: str, gait: str) -> Path | None:
-    """Path of the shipped config for ``robot`` and ``gait``, or None if none is shipped."""
+
+def preset_path(robot: str, gait: str, variant: str | None = None) -> Path | None:
+    """Path of the shipped config for ``robot``, ``gait`` and ``variant``, or None if none is shipped.
+
+    Files are named ``<robot>_<gait>.json``, variants ``<robot>_<gait>-<variant>.json``.
+    """
     if robot not in ROBOTS:
         raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
-    path = Path(str(resources.files("spinalcpg") / "data" / f"{robot}_{gait}.json"))
+    name = f"{robot}_{gait}" + (f"-{variant}" if variant else "")
+    path = Path(str(resources.files("spinalcpg") / "data" / f"{name}.json"))
     return path if path.is_file() else None
 
 
-def shipped_presets() -> list[tuple[str, str]]:
-    """``(robot, gait)`` of every shipped config."""
+def shipped_presets() -> list[tuple[str, str, str | None]]:
+    """``(robot, gait, variant)`` of every shipped config (variant None for the default one)."""
     out = []
     for entry in (resources.files("spinalcpg") / "data").iterdir():
         name = Path(str(entry)).stem
         for robot in ROBOTS:
             if name.startswith(robot + "_"):
-                out.append((robot, name[len(robot) + 1:]))
-    return sorted(out)
+                gait, _, variant = name[len(robot) + 1:].partition("-")
+                out.append((robot, gait, variant or None))
+    return sorted(out, key=lambda row: (row[0], row[1], row[2] or ""))
 
 
-def default_config(robot: str, gait: str = "trot") -> tuple[SpinalCPGConfig, dict]:
-    """The shipped config for ``robot`` and ``gait``, and its metadata.
+def default_config(robot: str, gait: str = "trot", variant: str | None = None) -> tuple[SpinalCPGConfig, dict]:
+    """The shipped config for ``robot`` and ``gait`` (and ``variant``), and its metadata.
 
-    If no config is shipped for that gait, the robot's trot config is used with
-    the gait's offsets (metadata ``"derived_from"`` says so).
+    If no config is shipped for that gait, the robot's trot config (of the same
+    variant) is used with the gait's offsets (metadata ``"derived_from"`` says so).
 
     Raises:
-        ValueError: for an unknown robot or gait, or a robot without a trot config.
+        ValueError: for an unknown robot, gait or variant, or a robot without a trot config.
     """
     offsets = gait_offsets(gait)
-    path = preset_path(robot, gait)
+    path = preset_path(robot, gait, variant)
     if path is not None:
         return load_cpg_config(path)
-    trot = preset_path(robot, "trot")
+    trot = preset_path(robot, "trot", variant)
     if trot is None:
-        raise ValueError(f"no shipped configuration for robot {robot!r}")
+        what = f"variant {variant!r} of robot {robot!r}" if variant else f"robot {robot!r}"
+        raise ValueError(f"no shipped configuration for {what}")
     config, meta = load_cpg_config(trot)
     config = dataclasses.replace(config, phase_offsets=tuple(float(o) for o in offsets))
-    return config, {**meta, "derived_from": f"{robot}_trot", "gait": gait}
+    return config, {**meta, "derived_from": trot.stem, "gait": gait}
 
 
-def make_walker(robot: str, gait: str = "trot", **body_kwargs) -> tuple[MujocoBody, SpinalCPG]:
+def maneuvering_variant(robot: str, gait: str = "trot") -> str | None:
+    """:data:`MANEUVERING_VARIANT` if ``robot`` ships it (for ``gait`` or its trot), else None."""
+    if preset_path(robot, gait, MANEUVERING_VARIANT) or preset_path(robot, "trot", MANEUVERING_VARIANT):
+        return MANEUVERING_VARIANT
+    return None
+
+
+def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
+                **body_kwargs) -> tuple[MujocoBody, SpinalCPG]:
     """The body and CPG of the shipped configuration for ``robot`` and ``gait``, matched.
 
     The body gets the profile stored with the config (``metadata["body_profile"]``),
@@ -72,8 +91,9 @@ def make_walker(robot: str, gait: str = "trot", **body_kwargs) -> tuple[MujocoBo
     Args:
         robot: ``"go2"`` or ``"dm-quadruped"``.
         gait: a gait name (see :func:`default_config`).
+        variant: a shipped variant (e.g. :data:`MANEUVERING_VARIANT`), or None for the default.
         **body_kwargs: further arguments of the body adapter (e.g. ``model=`` for a scene).
     """
-    config, meta = default_config(robot, gait)
+    config, meta = default_config(robot, gait, variant)
     body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
     return body, SpinalCPG(body.n_commands, body.joints_per_leg, config)

@@ -41,22 +41,24 @@ class HeadingGains:
 
     Attributes:
         kp: steering per radian of yaw error [1/rad, [0, 20]]; default 1.5.
-        ki: steering per radian-second of integrated error [1/(rad s), [0, 20]]; default 0.1.
-        kd: steering per rad/s of yaw-rate error [s/rad, [0, 5]]; default 0.1.
+        ki: steering per radian-second of integrated error [1/(rad s), [0, 20]]; default 0.25.
+        kd: steering per rad/s of yaw-rate error [s/rad, [0, 5]]; default 0.05 (the trot's yaw rate
+            wobbles at the stride frequency, so little derivative action).
         kff: steering per rad/s of setpoint rate (feed-forward; about 1 / the robot's
             yaw rate per unit steering) [s/rad, [0, 5]]; default 0.6.
         max_steering: largest |steering| the controller outputs [-, (0, 1]]; default 1.0.
         max_turn_rate_dps: fastest the setpoint moves toward a new target [deg/s, (0, 720]];
-            default 60 (about the Go2's turn rate at full steering).
+            default 50 (below the evolved Go2 trot's 80 to 90 deg/s at full steering: faster ramps
+            make it spin out, slower ones lag).
         integral_limit: largest |ki x integral| contribution [-, [0, 1]]; default 0.3.
     """
 
     kp: float = 1.5
-    ki: float = 0.1
-    kd: float = 0.1
+    ki: float = 0.25
+    kd: float = 0.05
     kff: float = 0.6
     max_steering: float = 1.0
-    max_turn_rate_dps: float = 60.0
+    max_turn_rate_dps: float = 50.0
     integral_limit: float = 0.3
 
     def __post_init__(self) -> None:

@@ -90,6 +90,7 @@ class LearningResult:
 
 def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 150_000, seed: int = 0, *,
                  perturbation: float = 0.5, gait: str | None = None, config_path: str | None = None,
+                 variant: str | None = None,
                  rows: int = 10, progress: bool = True, on_row=None) -> LearningResult:
     """Run ``actor`` online behind the competence gate for ``steps`` control steps.
 
@@ -100,7 +101,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed
             measurement and the actor.
         perturbation: start perturbation 0..1 of every (re)start.
-        gait, config_path: the CPG configuration (see ``spinalcpg walk``).
+        gait, config_path, variant: the CPG configuration (see ``spinalcpg walk``).
         rows: table rows (rollouts), >= 1.
         progress: show one progress bar for the whole run.
         on_row: optional ``on_row(row_dict)`` called after each rollout.
@@ -116,7 +117,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         raise ValueError(f"rows must be an integer >= 1, got {rows!r}")
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < rows:
         raise ValueError(f"steps must be an integer >= rows ({rows}), got {steps!r}")
-    body, cpg, _ = build(robot, gait, config_path)
+    body, cpg, _ = build(robot, gait, config_path, variant)
     agent = make_actor(actor, body.n_commands, body.control_dt, seed) if isinstance(actor, str) else actor
     name = actor if isinstance(actor, str) else type(actor).__name__
     cpg_speed = cpg_only_speed(body, cpg, seed, perturbation)

@@ -26,6 +26,8 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     )
     parser.add_argument("--config", default=None, metavar="FILE",
                         help="cpg_config.json to use instead of the shipped one for the robot and gait")
+    parser.add_argument("--variant", default=None, metavar="NAME",
+                        help="a shipped variant of the robot's config, e.g. 'handtuned' (default: the evolved one)")
     parser.add_argument("--seconds", type=float, default=seconds, help=f"simulated time (s, default {seconds:g})")
     parser.add_argument("--seed", type=int, default=0, help="seed of the start perturbation (default 0)")
     parser.add_argument("--perturbation", type=float, default=0.5,
@@ -33,7 +35,8 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
 
 
-def resolve_config(robot: str, gait: str | None, config_path: str | None) -> tuple[SpinalCPGConfig, dict, str]:
+def resolve_config(robot: str, gait: str | None, config_path: str | None,
+                   variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
     """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
     if config_path is not None:
         config, meta = load_cpg_config(config_path)
@@ -42,9 +45,10 @@ def resolve_config(robot: str, gait: str | None, config_path: str | None) -> tup
             config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
             source += f" with {gait} offsets"
         return config, meta, source
-    config, meta = default_config(robot, gait or "trot")
+    config, meta = default_config(robot, gait or "trot", variant)
     origin = meta.get("provenance", {}).get("method", "shipped")
-    source = f"shipped {robot} {gait or 'trot'} ({origin})"
+    name = f"{robot} {gait or 'trot'}" + (f" {variant}" if variant else "")
+    source = f"shipped {name} ({origin})"
     if "derived_from" in meta:
         source = f"shipped {meta['derived_from']} with {gait} offsets"
     return config, meta, source
@@ -55,13 +59,13 @@ def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
     return SpinalCPG(body.n_commands, body.joints_per_leg, config)
 
 
-def build(robot: str, gait: str | None, config_path: str | None, **body_kwargs):
+def build(robot: str, gait: str | None, config_path: str | None, variant: str | None = None, **body_kwargs):
     """(body, cpg, config source) for the options.
 
-    A config whose metadata carries a ``body_profile`` (evolved configs do) sets
+    A config whose metadata carries a ``body_profile`` (shipped configs do) sets
     the body's profile too.
     """
-    config, meta, source = resolve_config(robot, gait, config_path)
+    config, meta, source = resolve_config(robot, gait, config_path, variant)
     body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
     return body, make_cpg(body, config), source
 

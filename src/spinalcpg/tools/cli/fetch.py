@@ -12,6 +12,7 @@ from __future__ import annotations
 
 import argparse
 
+from spinalcpg.presets import maneuvering_variant
 from spinalcpg.simulation.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
 from spinalcpg.simulation.scenes import parse_ball_xy
 from spinalcpg.tools.cli.common import add_robot_options, resolve_config, write_json
@@ -41,7 +42,10 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     ball_xy = parse_ball_xy(args.ball, name="--ball")
-    config, meta, source = resolve_config(args.robot, args.gait, args.config)
+    variant = args.variant
+    if variant is None and args.config is None:  # turning and braking: the maneuvering trot where shipped
+        variant = maneuvering_variant(args.robot, args.gait or "trot")
+    config, meta, source = resolve_config(args.robot, args.gait, args.config, variant)
     result = run_fetch(args.robot, ball_xy, config, seed=args.seed, seconds=args.seconds,
                        brake=not args.no_brake, body_profile=meta.get("body_profile"),
                        perturbation=args.perturbation, record=args.plot is not None,

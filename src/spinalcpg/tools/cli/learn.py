@@ -13,6 +13,7 @@ import argparse
 
 from tqdm import tqdm
 
+from spinalcpg.presets import maneuvering_variant
 from spinalcpg.tools.actors.learning import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
 from spinalcpg.tools.cli.common import write_json
 
@@ -27,18 +28,23 @@ def add_parser(sub) -> None:
     p.add_argument("--perturbation", type=float, default=0.5, help="start perturbation 0..1 (default 0.5)")
     p.add_argument("--gait", default=None, help="CPG gait (default the config's)")
     p.add_argument("--config", default=None, metavar="FILE", help="cpg_config.json (default: shipped)")
+    p.add_argument("--variant", default=None, metavar="NAME",
+                   help="shipped config variant (default: 'handtuned' where shipped, the trot the actor learns best)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the result (and curve data) as JSON")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="learning curve")
     p.set_defaults(run=run)
 
 
 def run(args) -> int:
+    variant = args.variant
+    if variant is None and args.config is None:
+        variant = maneuvering_variant(args.robot, args.gait or "trot")
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     print(f"spinalcpg learn: {args.robot}, {args.actor} actor, {args.steps} control steps, seed {args.seed}")
     print(ROW_HEADER)
     result = run_learning(args.robot, args.actor, args.steps, args.seed, perturbation=args.perturbation,
-                          gait=args.gait, config_path=args.config,
+                          gait=args.gait, config_path=args.config, variant=variant,
                           on_row=lambda row: tqdm.write(format_row(row)))
     print_final(result)
     if args.plot is not None:

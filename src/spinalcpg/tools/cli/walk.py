@@ -32,7 +32,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
-    body, cpg, source = build(args.robot, args.gait, args.config)
+    body, cpg, source = build(args.robot, args.gait, args.config, args.variant)
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
         from spinalcpg.viz.video import VideoRecorder, parse_resolution
