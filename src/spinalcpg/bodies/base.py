@@ -105,6 +105,7 @@ class MujocoBody:
         self._geom_leg = np.full(m.ngeom, -1, dtype=np.intp)
         self._geom_leg[self._foot_ids] = np.arange(len(self._foot_ids))
         self.mass = float(m.body_subtreemass[self._trunk_id])
+        self._power = np.empty((self.n_substeps, m.nu))
         self.reset()
         self.standing_height = float(self.data.xpos[self._trunk_id, 2])
 
@@ -148,14 +149,11 @@ class MujocoBody:
         self._ctrl_from_command(np.minimum(np.maximum(command, -1.0), 1.0))
         m, d = self.model, self.data
         force, velocity = d.actuator_force, d.actuator_velocity  # views, valid across mj_step
-        power = np.zeros(m.nu)
-        buf = np.empty(m.nu)
-        for _ in range(self.n_substeps):
+        power = self._power  # (n_substeps, nu): one product per substep, reduced once
+        for k in range(self.n_substeps):
             mujoco.mj_step(m, d)
-            np.multiply(force, velocity, out=buf)
-            np.abs(buf, out=buf)
-            power += buf
-        self.energy_j += float(power.sum()) * m.opt.timestep
+            np.multiply(force, velocity, out=power[k])
+        self.energy_j += float(np.abs(power, out=power).sum()) * m.opt.timestep
 
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions."""
