@@ -21,6 +21,7 @@ import time
 import numpy as np
 from tqdm import tqdm
 
+from spinalcpg.presets import maneuvering_variant
 from spinalcpg.tools.actors.learning import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
 from spinalcpg.tools.cli.common import write_json
 from spinalcpg.tools.cli.learn import print_final
@@ -62,7 +63,8 @@ def main() -> int:
     p.add_argument("--robot", default="go2")
     p.add_argument("--steps", type=int, default=150_000)
     p.add_argument("--seed", type=int, default=0)
-    p.add_argument("--config", default=None, metavar="FILE", help="cpg_config.json (default: the shipped Go2 trot)")
+    p.add_argument("--config", default=None, metavar="FILE",
+                   help="cpg_config.json (default: the shipped config `spinalcpg learn` uses, the 'handtuned' trot)")
     p.add_argument("--out", default="handover", help="output prefix: OUT.png and OUT.json (default handover)")
     p.add_argument("--actor-speed", action="store_true", help="only measure the spiking actor's speed")
     args = p.parse_args()
@@ -72,7 +74,8 @@ def main() -> int:
     print(f"bench_handover: {args.robot}, {args.actor}, {args.steps} steps, seed {args.seed}, "
           f"config {args.config or 'shipped'}")
     print(ROW_HEADER)
-    result = run_learning(args.robot, args.actor, args.steps, args.seed, config_path=args.config,
+    variant = None if args.config else maneuvering_variant(args.robot)
+    result = run_learning(args.robot, args.actor, args.steps, args.seed, config_path=args.config, variant=variant,
                           on_row=lambda r: tqdm.write(format_row(r)))
     print_final(result)
     weights = np.array([h.cpg_weight for h in result.history])

@@ -31,6 +31,8 @@ def add_parser(sub) -> None:
     p.add_argument("--out", default=DEFAULT_OUT, metavar="FILE.png",
                    help=f"figure to write (default {DEFAULT_OUT}); 'none' for no figure")
     p.add_argument("--json", default=None, metavar="FILE", help="write the results as JSON")
+    p.add_argument("--variant", default=None, metavar="NAME",
+                   help="shipped config variant to derive the gaits from, e.g. 'handtuned' (default: the evolved)")
     p.set_defaults(run=run)
 
 
@@ -39,7 +41,7 @@ def run(args) -> int:
 
     results, sources = {}, {}
     for gait in tqdm(GAITS, desc="gaits", unit="gait"):
-        body, cpg, sources[gait] = build(ROBOT, gait, None)
+        body, cpg, sources[gait] = build(ROBOT, gait, None, args.variant)
         results[gait] = run_rollout(body, cpg, args.seconds, args.seed, perturbation=args.perturbation,
                                     record=True)
     print(f"spinalcpg gaits: {ROBOT}, {args.seconds:g} s per gait, seed {args.seed}, "
