@@ -19,7 +19,7 @@ the same way (:func:`~spinalcpg.tools.actors.gated.cpg_only_speed`, seed of the 
 
 from __future__ import annotations
 
-from dataclasses import asdict, dataclass
+from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
@@ -76,6 +76,8 @@ class LearningResult:
     final_speed_mps: float
     falls: int
     wall_s: float
+    #: The last rollout (the last table row), with its trace, the gate weight included.
+    last_rollout: RolloutResult | None = field(default=None, compare=False, repr=False)
 
     @property
     def final_speed_fraction(self) -> float:
@@ -83,6 +85,7 @@ class LearningResult:
 
     def to_dict(self) -> dict:
         out = asdict(self)
+        out.pop("last_rollout")
         out["final_speed_fraction"] = self.final_speed_fraction
         out["history"] = {key: [getattr(h, key) for h in self.history] for key in WindowRecord.__dataclass_fields__}
         return out
@@ -125,14 +128,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     gated = GatedMotor(agent, cpg, body, gate)
     per_row = int(steps) // rows
     bar = _bar(per_row * rows, f"{body.name} learn ({name})") if progress else None
-    counter = [0]
-
-    def motor(state, cpg_command):
-        counter[0] += 1
-        if bar is not None and counter[0] % PROGRESS_EVERY == 0:
-            bar.update(PROGRESS_EVERY)
-            bar.set_postfix(w=f"{gate.cpg_weight:.3f}", c=f"{gate.competence:.3f}", refresh=False)
-        return gated(state, cpg_command)
+    motor = _ProgressMotor(gated, gate, bar)
 
     table: list[dict] = []
     wall0 = time.perf_counter()
@@ -140,7 +136,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     for i in range(rows):
         gated.new_episode(rng)
         result = run_rollout(body, cpg, per_row * body.control_dt, seed + i, motor=motor,
-                             descending=HeadingController(), perturbation=perturbation, auto_reset=True)
+                             descending=HeadingController(), perturbation=perturbation, auto_reset=True,
+                             record=i == rows - 1)
         table.append(_row(i, per_row, result, gate))
         if on_row is not None:
             on_row(table[-1])
@@ -158,8 +155,26 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         final_cpg_weight=gate.cpg_weight, final_competence=gate.competence,
         final_falls=gate.falls - falls_before,
         final_speed_mps=float(np.mean([h.speed_mps for h in final])) if final else float("nan"),
-        falls=gate.falls, wall_s=time.perf_counter() - wall0,
+        falls=gate.falls, wall_s=time.perf_counter() - wall0, last_rollout=result,
     )
+
+
+class _ProgressMotor:
+    """The gated motor, advancing the progress bar; exposes ``cpg_weight`` for the rollout's trace."""
+
+    def __init__(self, gated: GatedMotor, gate: ActorGate, bar) -> None:
+        self.gated, self.gate, self.bar, self.calls = gated, gate, bar, 0
+
+    @property
+    def cpg_weight(self) -> float:
+        return self.gate.cpg_weight
+
+    def __call__(self, state, cpg_command):
+        self.calls += 1
+        if self.bar is not None and self.calls % PROGRESS_EVERY == 0:
+            self.bar.update(PROGRESS_EVERY)
+            self.bar.set_postfix(w=f"{self.gate.cpg_weight:.3f}", c=f"{self.gate.competence:.3f}", refresh=False)
+        return self.gated(state, cpg_command)
 
 
 def _row(i: int, per_row: int, result: RolloutResult, gate: ActorGate) -> dict:

@@ -31,7 +31,8 @@ def add_parser(sub) -> None:
     p.add_argument("--variant", default=None, metavar="NAME",
                    help="shipped config variant (default: 'handtuned' where shipped, the trot the actor learns best)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the result (and curve data) as JSON")
-    p.add_argument("--plot", default=None, metavar="FILE.png", help="learning curve")
+    p.add_argument("--plot", default=None, metavar="FILE.png",
+                   help="learning curve; the last row's gait diagram, traces and gate weight go to FILE_gait.png")
     p.set_defaults(run=run)
 
 
@@ -48,8 +49,14 @@ def run(args) -> int:
                           on_row=lambda row: tqdm.write(format_row(row)))
     print_final(result)
     if args.plot is not None:
+        from pathlib import Path
+
+        from spinalcpg.viz.plots import plot_rollout
+
         plot_learning_curve(result, args.plot)
-        print(f"  curve written to {args.plot}")
+        gait_plot = Path(args.plot).with_name(Path(args.plot).stem + "_gait.png")
+        plot_rollout(result.last_rollout, gait_plot, title=f"{result.robot} learning ({result.actor}): last row")
+        print(f"  curve written to {args.plot}; gait diagram and gate weight of the last row to {gait_plot}")
     if args.json is not None:
         write_json(args.json, result.to_dict())
     return 0
