@@ -11,7 +11,7 @@
 Prints physics steps per second of each and the ratios. The target of issue 3
 is closed loop >= 0.7 x raw.
 
-    python benchmarks/bench_throughput.py --robot go2 --seconds 10
+    python benchmarks/bench_throughput.py --robot go2 --seconds 10 [--variant handtuned]
 """
 
 from __future__ import annotations
@@ -57,9 +57,10 @@ def main() -> None:
     parser.add_argument("--robot", default="go2", choices=ROBOTS)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per measurement")
     parser.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
+    parser.add_argument("--variant", default=None, help="shipped config variant, e.g. handtuned (default: the default)")
     args = parser.parse_args()
 
-    config, meta = default_config(args.robot, "trot")
+    config, meta = default_config(args.robot, "trot", args.variant)
     body = make_body(args.robot, profile=meta.get("body_profile"))
     cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
     n_control = int(round(args.seconds / body.control_dt))

@@ -35,7 +35,7 @@ Learning (Izhikevich 2007, "Solving the distal reward problem")
       than usual. Its contribution is small (Go2, hand-tuned trot, seed 0): it
       does not teach the gait, but once the actor holds most of the control it
       nudges speed up, 73 % of the CPG-only speed without it (60k steps), 75 %
-      at reward_rate 1e-4 and 78 % at 1e-3 (150k steps).
+      at reward_rate 1e-4 and 78 % at 1e-3 (150k steps; all at error_rate 1e-3).
     * **motor error** (``error_rate``, fast trace ``tau_error_trace_s``):
       the efference copy of the command executed after the gate's blend, ``m``,
       minus the actor's own, ``a``, per command; a climbing-fibre-like signal
@@ -95,8 +95,10 @@ class SpikingActorConfig:
         tau_stdp_s: STDP trace time constant [s, 0.02, (0, 0.2]].
         tau_error_trace_s: eligibility trace read by the motor error [s, 0.01, (0, 2]].
         tau_reward_trace_s: eligibility trace read by dopamine [s, 1.0, (0, 10]].
-        error_rate: learning rate of the motor-error term [-, 0.001, [0, 1]]; twice this
-            drifts and collapses within 30k Go2 steps (measured).
+        error_rate: learning rate of the motor-error term [-, 0.0015, [0, 1]]. Measured on the
+            Go2 (hand-tuned trot, 150k steps): 1e-3 handed over to w 0.444 at 79.6 % of the
+            CPG-only speed (seed 0); 1.5e-3 to w 0.436 at 81.2 % (seed 0) and 0.421 at 83.7 %
+            (seed 1), no falls; 2e-3 drifts and collapses within 30k steps.
         reward_rate: learning rate of the dopamine term, per release [-, 1e-3, [0, 1]].
         tau_reward_baseline_s: running mean of the reward [s, 5.0, (0, 1000]].
         reward_interval_s: dopamine is released once per interval, for the interval's mean
@@ -129,7 +131,7 @@ class SpikingActorConfig:
     tau_stdp_s: float = 0.02
     tau_error_trace_s: float = 0.01
     tau_reward_trace_s: float = 1.0
-    error_rate: float = 0.001
+    error_rate: float = 0.0015
     reward_rate: float = 1e-3
     tau_reward_baseline_s: float = 5.0
     reward_interval_s: float = 1.0
