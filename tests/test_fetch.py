@@ -11,7 +11,10 @@ import pytest
 
 pytest.importorskip("mujoco_menagerie")
 
-from spinalcpg.bodies.base import BodyState  # noqa: E402
+from spinalcpg.bodies.base import (
+    BodyState,  # noqa: E402
+    parse_ball_xy,  # noqa: E402
+)
 from spinalcpg.modulation.ball_chaser import BallBrake, BallChaser  # noqa: E402
 from spinalcpg.presets import default_config, maneuvering_variant  # noqa: E402
 from spinalcpg.simulation.fetch import ball_placements, run_fetch  # noqa: E402
@@ -20,7 +23,6 @@ from spinalcpg.simulation.scenes import (  # noqa: E402
     BALL_MASS_KG,
     BALL_RADIUS_M,
     make_ball_scene,
-    parse_ball_xy,
 )
 from spinalcpg.tools.cli import main  # noqa: E402
 

@@ -52,9 +52,6 @@ LEG_SIDE: np.ndarray = np.array([1.0, -1.0, 1.0, -1.0])
 #: +1 for a front leg, -1 for a rear leg (the sign of the leg's x in the trunk frame).
 LEG_FORE_AFT: np.ndarray = np.array([1.0, 1.0, -1.0, -1.0])
 
-#: Steering that turns right (clockwise seen from above) is positive.
-STEERING_RIGHT: float = 1.0
-
 TWO_PI: float = 2.0 * np.pi
 
 

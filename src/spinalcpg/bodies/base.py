@@ -12,6 +12,7 @@ Subclasses set the class attributes below and implement
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass
 
 import mujoco
@@ -214,3 +215,15 @@ def _name_to_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
     if idx < 0:
         raise ValueError(f"the model has no {kind.name[6:].lower()} named {name!r}")
     return idx
+
+
+def parse_ball_xy(ball_xy, name: str = "ball_xy") -> tuple[float, float]:
+    """``(x, y)`` (m) from two numbers or a string ``"X,Y"``; ValueError naming ``name`` otherwise."""
+    values = ball_xy.split(",") if isinstance(ball_xy, str) else ball_xy
+    try:
+        x, y = (float(v) for v in values)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be two numbers X,Y (m), got {ball_xy!r}") from None
+    if not (math.isfinite(x) and math.isfinite(y)):
+        raise ValueError(f"{name} must be two finite numbers X,Y (m), got {ball_xy!r}")
+    return x, y

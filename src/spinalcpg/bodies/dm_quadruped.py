@@ -81,7 +81,7 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.bodies.base import MujocoBody, parse_ball_xy
 from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
 
 #: Physics timestep of dm_control's quadruped (s).
@@ -287,13 +287,7 @@ class DmQuadrupedBody(MujocoBody):
     ) -> None:
         if not isinstance(profile, DmQuadrupedProfile):
             raise ValueError(f"profile must be a DmQuadrupedProfile, got {type(profile).__name__}")
-        try:
-            ball_x, ball_y = (float(v) for v in ball_xy)
-        except (TypeError, ValueError):
-            raise ValueError(f"ball_xy must be two numbers (m), got {ball_xy!r}") from None
-        if not (np.isfinite(ball_x) and np.isfinite(ball_y)):
-            raise ValueError(f"ball_xy must be finite, got {ball_xy!r}")
-        self.ball_xy = (ball_x, ball_y)
+        self.ball_xy = parse_ball_xy(ball_xy)
         self.profile = profile
         self.with_ball = bool(with_ball)
         self.model = load_dm_quadruped_model(self.with_ball)

@@ -25,6 +25,7 @@ import mujoco
 import numpy as np
 
 from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
+from spinalcpg.bodies.base import parse_ball_xy
 
 #: Radius of the Go2 scene's ball (m), as in the reference project.
 BALL_RADIUS_M = 0.1
@@ -62,18 +63,6 @@ class BallScene:
     def ball_position(self) -> np.ndarray:
         """The ball's centre now, ``(x, y, z)`` (m, world)."""
         return self.body.data.qpos[self._qpos_adr : self._qpos_adr + 3].copy()
-
-
-def parse_ball_xy(ball_xy, name: str = "ball_xy") -> tuple[float, float]:
-    """``(x, y)`` (m) from two numbers or a string ``"X,Y"``; ValueError naming ``name`` otherwise."""
-    values = ball_xy.split(",") if isinstance(ball_xy, str) else ball_xy
-    try:
-        x, y = (float(v) for v in values)
-    except (TypeError, ValueError):
-        raise ValueError(f"{name} must be two numbers X,Y (m), got {ball_xy!r}") from None
-    if not (math.isfinite(x) and math.isfinite(y)):
-        raise ValueError(f"{name} must be two finite numbers X,Y (m), got {ball_xy!r}")
-    return x, y
 
 
 def go2_ball_model(ball_xy, radius_m: float = BALL_RADIUS_M, mass_kg: float = BALL_MASS_KG) -> mujoco.MjModel:

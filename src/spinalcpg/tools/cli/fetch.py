@@ -12,9 +12,9 @@ from __future__ import annotations
 
 import argparse
 
+from spinalcpg.bodies.base import parse_ball_xy
 from spinalcpg.presets import maneuvering_variant
 from spinalcpg.simulation.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
-from spinalcpg.simulation.scenes import parse_ball_xy
 from spinalcpg.tools.cli.common import add_robot_options, resolve_config, write_json
 
 #: (FetchResult field, label, format)
