@@ -13,7 +13,7 @@ from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.config_io import load_cpg_config, write_json_atomic
 from spinalcpg.cpg import SpinalCPG
 from spinalcpg.gaits import GAITS, gait_offsets
-from spinalcpg.presets import default_config
+from spinalcpg.presets import default_config, maneuvering_variant
 from spinalcpg.simulation.metrics import RolloutResult
 
 
@@ -57,6 +57,14 @@ def resolve_config(robot: str, gait: str | None, config_path: str | None,
 def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
     """A CPG of the body's layout (4 x 3 commands: joints, or tendon channels)."""
     return SpinalCPG(body.n_commands, body.joints_per_leg, config)
+
+
+def maneuvering_variant_for(args) -> str | None:
+    """``--variant``, or, without ``--variant`` and ``--config``, the robot's maneuvering variant
+    (:func:`spinalcpg.presets.maneuvering_variant`): what ``fetch`` and ``learn`` run by default."""
+    if args.variant is not None or args.config is not None:
+        return args.variant
+    return maneuvering_variant(args.robot, args.gait or "trot")
 
 
 def build(robot: str, gait: str | None, config_path: str | None, variant: str | None = None, **body_kwargs):

@@ -13,9 +13,8 @@ from __future__ import annotations
 import argparse
 
 from spinalcpg.bodies.base import parse_ball_xy
-from spinalcpg.presets import maneuvering_variant
 from spinalcpg.simulation.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
-from spinalcpg.tools.cli.common import add_robot_options, resolve_config, write_json
+from spinalcpg.tools.cli.common import add_robot_options, maneuvering_variant_for, resolve_config, write_json
 
 #: (FetchResult field, label, format)
 FETCH_ROWS = [
@@ -42,9 +41,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     ball_xy = parse_ball_xy(args.ball, name="--ball")
-    variant = args.variant
-    if variant is None and args.config is None:  # turning and braking: the maneuvering trot where shipped
-        variant = maneuvering_variant(args.robot, args.gait or "trot")
+    variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
     config, meta, source = resolve_config(args.robot, args.gait, args.config, variant)
     result = run_fetch(args.robot, ball_xy, config, seed=args.seed, seconds=args.seconds,
                        brake=not args.no_brake, body_profile=meta.get("body_profile"),

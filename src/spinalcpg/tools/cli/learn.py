@@ -13,9 +13,8 @@ import argparse
 
 from tqdm import tqdm
 
-from spinalcpg.presets import maneuvering_variant
 from spinalcpg.tools.actors.learning import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
-from spinalcpg.tools.cli.common import write_json
+from spinalcpg.tools.cli.common import maneuvering_variant_for, write_json
 
 
 def add_parser(sub) -> None:
@@ -37,9 +36,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    variant = args.variant
-    if variant is None and args.config is None:
-        variant = maneuvering_variant(args.robot, args.gait or "trot")
+    variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     print(f"spinalcpg learn: {args.robot}, {args.actor} actor, {args.steps} control steps, seed {args.seed}")
