@@ -51,8 +51,12 @@ def test_stance_swing_powers_and_knee_multipliers():
 
 def test_duty_factor_warp():
     phases = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
-    np.testing.assert_array_equal(warp_phase(phases, 0.5), phases)
+    np.testing.assert_allclose(np.exp(1j * warp_phase(phases, 0.5)), np.exp(1j * phases), atol=1e-12)
     warped = warp_phase(phases, 0.7)
+    # by hand: the stance starts where sin(phase) is lowest (phase -pi/2) and lasts 0.7 of the cycle
+    u = np.mod(phases + np.pi / 2, 2 * np.pi)
+    by_hand = np.where(u < 2 * np.pi * 0.7, u / 1.4, np.pi + (u - 2 * np.pi * 0.7) / 0.6) - np.pi / 2
+    np.testing.assert_allclose(np.exp(1j * warped), np.exp(1j * by_hand), atol=1e-12)
     stance = np.mean(np.cos(warped) > 0)  # hip rising: stance
     assert stance == pytest.approx(0.7, abs=0.002)
     # continuous: no step larger than the slowest warp's slope allows

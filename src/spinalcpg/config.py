@@ -146,8 +146,9 @@ class SpinalCPGConfig:
 
     def amplitude(self, step: int) -> float:
         """Matured amplitude ``base + (max - base) m`` after ``step`` steps (before arousal)."""
-        m = 1.0 if self.maturation_steps == 0 else min(1.0, step / self.maturation_steps)
-        return self.base_amplitude + (self.max_amplitude - self.base_amplitude) * m
+        if step >= self.maturation_steps:
+            return self.max_amplitude
+        return self.base_amplitude + (self.max_amplitude - self.base_amplitude) * (step / self.maturation_steps)
 
 
 def parameter_table() -> list[tuple[str, str, object, str]]:

@@ -34,12 +34,13 @@ from spinalcpg.config_io import load_cpg_config, save_cpg_config
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
 from spinalcpg.gaits import gait_offsets
 from spinalcpg.oscillators import (
-    advance_phasors,
     offset_phasors,
     phases_from_phasors,
     phasors_from_phases,
+    real_step_matrix,
+    step_matrix,
 )
-from spinalcpg.patterns import joint_pattern, tendon_pattern
+from spinalcpg.patterns import COS, SIN, WaveformTable, command_map, commands, waveform_map
 
 AROUSAL_RANGE = (0.0, 1.0)
 FREQ_SCALE_RANGE = (0.0, 3.0)
@@ -61,6 +62,9 @@ class BatchedSpinalCPG:
     ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
     compute calls since reset (the batch steps together), ``offsets`` ``(4,)`` the gait the
     coupling pulls toward (cycles), and a gait transition in progress, if any.
+    The phasors live in the first two channels of the pattern layer's waveform
+    table (:mod:`spinalcpg.patterns`); the rest of the table and the cached step
+    and command matrices are derived from them and from the inputs.
     """
 
     def __init__(
@@ -84,6 +88,10 @@ class BatchedSpinalCPG:
         self.n_actuators = int(n_actuators)
         self.joints_per_leg = int(joints_per_leg)
         self.config = config or SpinalCPGConfig()
+        self._waves = waveform_map(self.config, self.joints_per_leg - 1)
+        self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
+        if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
+            self._maps[True] = command_map(self.config, len(TENDON_CHANNELS), True)
         self.reset()
 
     # -- state ------------------------------------------------------------------------
@@ -98,9 +106,25 @@ class BatchedSpinalCPG:
                 raise ValueError(
                     f"phases must be finite with shape ({self.n_robots}, {N_LEGS}), got {phases!r}"
                 )
+        self._table = WaveformTable(self._waves, self.n_robots)
         self.phasors = phasors_from_phases(phases)
         self.steps = 0
         self._transition: tuple[np.ndarray, np.ndarray, float, float] | None = None
+        self._command_key: tuple | None = None
+
+    @property
+    def phasors(self) -> np.ndarray:
+        """Leg phasors ``exp(i phase)``, shape ``(N, 4)`` (a copy; assign to set them)."""
+        return (self._table.values[COS] + 1j * self._table.values[SIN]).T
+
+    @phasors.setter
+    def phasors(self, z: np.ndarray) -> None:
+        z = np.asarray(z, dtype=complex)
+        if z.shape != (self.n_robots, N_LEGS) or not np.all(np.isfinite(z)) or np.any(z == 0):
+            raise ValueError(f"phasors must be finite, non-zero, shape ({self.n_robots}, {N_LEGS}), got {z!r}")
+        z = z / np.abs(z)
+        self._table.values[COS] = z.real.T
+        self._table.values[SIN] = z.imag.T
 
     @property
     def phases(self) -> np.ndarray:
@@ -110,6 +134,7 @@ class BatchedSpinalCPG:
     def _set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = offsets
         self._unshift = offset_phasors(offsets)
+        self._step_key: tuple[float, float] | None = None
 
     def set_gait(self, gait: str | Sequence[float], transition_s: float = 1.0) -> None:
         """Move to another gait over ``transition_s`` seconds without a jump in any command.
@@ -141,8 +166,7 @@ class BatchedSpinalCPG:
     ) -> np.ndarray:
         """One step of per-joint commands, shape ``(N, n_actuators)``, leg-major:
         ``[FL abd, FL hip, FL knee(, FL ankle), FR ..., RL ..., RR ...]``."""
-        a, s = self._advance(dt, arousal, freq_scale, amp_scale, steering)
-        return joint_pattern(self.phasors, self.config, a, s, self.joints_per_leg)
+        return self._step(dt, arousal, freq_scale, amp_scale, steering, False)
 
     def compute_tendon(
         self,
@@ -158,8 +182,7 @@ class BatchedSpinalCPG:
                 f"compute_tendon needs n_actuators == {N_LEGS * len(TENDON_CHANNELS)}, "
                 f"got {self.n_actuators}"
             )
-        a, s = self._advance(dt, arousal, freq_scale, amp_scale, steering)
-        return tendon_pattern(self.phasors, self.config, a, s)
+        return self._step(dt, arousal, freq_scale, amp_scale, steering, True)
 
     def get_cpg_weight(self) -> float:
         """The spec's weight schedule: start -> end linearly over cpg_weight_fade_steps."""
@@ -167,28 +190,48 @@ class BatchedSpinalCPG:
         fade = min(1.0, self.steps / max(c.cpg_weight_fade_steps, 1))
         return c.cpg_weight_start + (c.cpg_weight_end - c.cpg_weight_start) * fade
 
-    def _advance(self, dt, arousal, freq_scale, amp_scale, steering):
-        """Validate and clip the inputs, advance phases and steps; return (amplitude, steering)."""
-        if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0.0):
-            raise ValueError(f"dt must be a finite number > 0 (s), got {dt!r}")
-        arousal = self._input("arousal", arousal, AROUSAL_RANGE)
-        freq_scale = self._input("freq_scale", freq_scale, FREQ_SCALE_RANGE)
-        amp_scale = self._input("amp_scale", amp_scale, AMP_SCALE_RANGE)
-        steering = self._input("steering", steering, STEERING_RANGE)
+    def _step(self, dt, arousal, freq_scale, amp_scale, steering, tendons: bool) -> np.ndarray:
+        """Validate and clip the inputs, advance the oscillators and steps, return the commands."""
+        if not (dt.__class__ is float and 0.0 < dt < math.inf):
+            if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0.0):
+                raise ValueError(f"dt must be a finite number > 0 (s), got {dt!r}")
+            dt = float(dt)
+        if not (arousal.__class__ is freq_scale.__class__ is amp_scale.__class__ is steering.__class__ is float
+                and 0.0 <= arousal <= 1.0 and 0.0 <= freq_scale <= 3.0 and 0.0 <= amp_scale <= 2.0
+                and -1.0 <= steering <= 1.0):  # else: the general checks (the fast test is the same ranges)
+            arousal = self._input("arousal", arousal, AROUSAL_RANGE)
+            freq_scale = self._input("freq_scale", freq_scale, FREQ_SCALE_RANGE)
+            amp_scale = self._input("amp_scale", amp_scale, AMP_SCALE_RANGE)
+            steering = self._input("steering", steering, STEERING_RANGE)
         c = self.config
         if self._transition is not None:
             self._step_transition(dt)
         turn = TWO_PI * c.frequency * dt * freq_scale
-        if isinstance(turn, float):
-            rotation = cmath.exp(1j * turn)
-        else:
-            rotation = np.exp(1j * turn)[:, None]
-        self.phasors = advance_phasors(self.phasors, rotation, self._unshift, c.coupling_strength * dt)
+        per_robot = turn.__class__ is not float
+        key = (1.0 if per_robot else turn, c.coupling_strength * dt)
+        if key != self._step_key:
+            # the oscillator step and the waveform read-out in one (Q x 4, 8) matrix
+            rotation = 1.0 if per_robot else cmath.exp(1j * turn)
+            matrix = real_step_matrix(step_matrix(rotation, self._unshift, key[1]))
+            self._step_readout = self._waves.readout @ matrix
+            self._step_key = key
+        table = self._table
+        state = table.state
+        if per_robot:
+            z = (state[:N_LEGS] + 1j * state[N_LEGS:]) * np.exp(1j * turn)
+            state = np.concatenate((z.real, z.imag))
+        np.dot(self._step_readout, state, out=table.readout)
+        table.fill()
         self.steps += 1
         amplitude = c.amplitude(self.steps) * (0.7 + 0.6 * arousal) * amp_scale
-        if not isinstance(amplitude, float):
-            amplitude = amplitude[:, None]
-        return amplitude, steering
+        cmap = self._maps[tendons]
+        if amplitude.__class__ is float and steering.__class__ is float:
+            key = (amplitude, steering, tendons)
+            if key != self._command_key:
+                self._command_matrix = cmap.matrix(amplitude, steering)
+                self._command_key = key
+            return commands(table, cmap, amplitude, steering, self._command_matrix)
+        return commands(table, cmap, amplitude, steering)
 
     def _step_transition(self, dt: float) -> None:
         start, delta, elapsed, duration = self._transition
@@ -202,6 +245,8 @@ class BatchedSpinalCPG:
     def _input(self, name: str, value, bounds: tuple[float, float]):
         """A scalar or ``(N,)`` input, checked finite and clipped to ``bounds``."""
         low, high = bounds
+        if value.__class__ is float and low <= value <= high:  # the common case, fast
+            return value
         if isinstance(value, (int, float)) and not isinstance(value, bool):
             if not math.isfinite(value):
                 raise ValueError(f"{name} must be finite, got {value!r}")
@@ -260,7 +305,7 @@ class SpinalCPG:
     def compute(self, dt: float, arousal: float = 0.5, freq_scale: float = 1.0,
                 amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:
         """One step of per-joint commands in [-1, 1], shape ``(n_actuators,)``."""
-        return self.batch.compute(dt, arousal, freq_scale, amp_scale, steering)[0]
+        return self.batch._step(dt, arousal, freq_scale, amp_scale, steering, False)[0]
 
     def compute_tendon(self, dt: float, arousal: float = 0.5, freq_scale: float = 1.0,
                        amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:

@@ -1,36 +1,49 @@
 """Phase-coupled oscillators: pure functions over explicit, batched state.
 
-One oscillator per leg. In angles (N robots, legs FL, FR, RL, RR, radians),
-one Euler step is
+One oscillator per leg (N robots, legs FL, FR, RL, RR). In angles (rad) the
+Kuramoto network the CPG integrates is
 
-    phi_i <- phi_i + 2 pi f dt + k dt * sum_j sin(phi_j - phi_i - 2 pi (o_j - o_i))
+    d phi_i / dt = 2 pi f + k sum_j sin(phi_j - phi_i - 2 pi (o_j - o_i))
 
 ``f`` is the frequency (Hz, per robot), ``o`` the gait's offsets (fractions of a
-cycle) and ``k`` the coupling strength (1/s). With ``k = 0`` this is exactly the
-spec's ``phase(t+1) = phase(t) + 2 pi f dt``. The coupling is the gradient of
+cycle) and ``k`` the coupling strength (1/s). The coupling is the gradient of
 ``-sum cos(theta_j - theta_i)`` in the shifted phases ``theta = phi - 2 pi o``:
-all-to-all Kuramoto coupling with identical frequencies, which synchronises
-the shifted phases from almost every initial condition, so the legs converge
-to the gait's offsets. Near the gait, relative-phase errors decay like
-``exp(-4 k t)`` (the linearisation's rate is ``N_LEGS x k``).
+all-to-all coupling with identical frequencies, which synchronises the shifted
+phases from almost every initial condition, so the legs converge to the gait's
+offsets. Near the gait, relative-phase errors decay like ``exp(-4 k t)`` (the
+linearisation's rate is ``N_LEGS x k``).
 
 **State as phasors.** Each phase is stored as the unit complex number
-``z = exp(i phi)`` and a step is a rotation ``z <- z exp(i (2 pi f dt)) (1 + i eps) / |1 + i eps|``
-with ``eps = k dt C`` (the coupling increment; the normalised ``1 + i eps`` is a
-rotation by ``atan(eps)``, which differs from ``eps`` by O(eps^3), below the
-Euler step's own O(eps^2) error). Every step divides by the modulus, so a
-phasor never grows or shrinks, so hours of simulated
-time lose no precision, and ``sin(phi)``, ``cos(phi)`` are read off ``z``
-without evaluating a trigonometric function: this is what keeps a step cheap
-for thousands of robots. The coupling sum uses the order parameter
-``Z = sum_j w_j``, ``w = z exp(-2 pi i o)``: ``sum_j sin(theta_j - theta_i) = Im(conj(w_i) Z)``.
+``z = exp(i phi)``, so ``sin(phi)``, ``cos(phi)`` are read off ``z`` without a
+trigonometric function and the phase never grows: hours of simulated time
+lose no precision. One step of ``dt`` is one linear map and a normalisation,
+
+    z_i <- normalise( r (alpha z_i + eps sum_j z_j u_j conj(u_i)) ),
+    r = exp(i 2 pi f dt),  eps = k dt,  u = exp(-2 pi i o),
+
+(:func:`step_matrix`, :func:`advance_phasors`). Its phase increment is exactly
+
+    2 pi f dt + atan2(eps C_i, alpha + eps R_i),
+    C_i = sum_j sin(theta_j - theta_i)  (:func:`coupling_term`),
+    R_i = sum_j cos(theta_j - theta_i)  (in [-2, 4], 4 in the gait),
+
+so with ``k = 0`` it is the spec's ``phase(t+1) = phase(t) + 2 pi f dt``, and
+the coupling pulls each phase toward its offsets (the increment has the sign
+of ``C_i``, zero exactly in the gait). With ``alpha = 1 - 4 eps`` (used while
+``eps <= 1/8``) the denominator is 1 in the gait: the step agrees with the
+Euler step ``eps C_i`` to O(eps^3) where it matters. For stronger coupling per
+step ``alpha = 2 eps + 1/4``, which keeps the denominator >= 1/4 everywhere:
+no state can collapse to zero, so no NaN can arise.
 """
 
 from __future__ import annotations
 
 import numpy as np
 
-from spinalcpg.conventions import TWO_PI
+from spinalcpg.conventions import N_LEGS, TWO_PI
+
+#: Largest ``eps = k dt`` for which the gait is a fixed point of the un-normalised map.
+_EPS_EXACT = 0.125
 
 
 def phasors_from_phases(phases: np.ndarray) -> np.ndarray:
@@ -44,40 +57,60 @@ def phases_from_phasors(z: np.ndarray) -> np.ndarray:
 
 
 def offset_phasors(offsets: np.ndarray) -> np.ndarray:
-    """``exp(-2 pi i o)`` for gait offsets ``o`` (cycles): multiplying by it removes the offset."""
+    """``u = exp(-2 pi i o)`` for gait offsets ``o`` (cycles): multiplying by it removes the offset."""
     return np.exp(-1j * TWO_PI * np.asarray(offsets, dtype=float))
 
 
 def coupling_term(z: np.ndarray, unshift: np.ndarray) -> np.ndarray:
-    """``sum_j sin(phi_j - phi_i - 2 pi (o_j - o_i))`` for every leg i (real, shape of ``z``).
+    """``C_i = sum_j sin(phi_j - phi_i - 2 pi (o_j - o_i))`` for every leg i (real, shape of ``z``).
 
     Args:
         z: ``(N, 4)`` phasors.
-        unshift: ``(4,)`` or ``(N, 4)`` :func:`offset_phasors` of the gait.
+        unshift: ``(4,)`` :func:`offset_phasors` of the gait.
     """
     w = z * unshift
     return (w.conj() * w.sum(axis=-1, keepdims=True)).imag
 
 
-def advance_phasors(
-    z: np.ndarray,
-    rotation: np.ndarray | complex,
-    unshift: np.ndarray,
-    coupling_dt: float,
-) -> np.ndarray:
-    """One step of the coupled oscillators; returns new unit phasors.
+def step_matrix(rotation: complex, unshift: np.ndarray, coupling_dt: float) -> np.ndarray:
+    """The ``(4, 4)`` complex matrix ``M`` of one step: ``z <- normalise(z @ M)``.
+
+    ``M = r (alpha I + eps u u^H)``, i.e. ``M[j, i] = r (alpha delta_ij + eps u_j conj(u_i))``
+    (see the module docstring for ``alpha`` and the phase increment it gives).
 
     Args:
-        z: ``(N, 4)`` phasors.
-        rotation: ``exp(i 2 pi f dt)``, a complex scalar or ``(N, 1)``.
-        unshift: ``(4,)`` or ``(N, 4)`` :func:`offset_phasors` of the gait.
-        coupling_dt: ``k dt`` (coupling strength x step, dimensionless, >= 0).
+        rotation: ``r = exp(i 2 pi f dt)`` (complex, modulus 1); 1 to rotate later, per robot.
+        unshift: ``(4,)`` :func:`offset_phasors` of the gait.
+        coupling_dt: ``eps = k dt`` (coupling strength x step, dimensionless, >= 0).
     """
-    new = z * rotation
-    if coupling_dt > 0.0:
-        new *= 1.0 + 1j * (coupling_dt * coupling_term(z, unshift))
-    new /= np.abs(new)
-    return new
+    eps = float(coupling_dt)
+    alpha = 1.0 - 4.0 * eps if eps <= _EPS_EXACT else 2.0 * eps + 0.25
+    m = eps * np.outer(unshift, np.conj(unshift))
+    m[np.diag_indices(N_LEGS)] += alpha
+    return rotation * m
+
+
+def real_step_matrix(matrix: np.ndarray) -> np.ndarray:
+    """The ``(8, 8)`` real form of a :func:`step_matrix` for states stored as columns.
+
+    With ``x = [cos phi (4 legs); sin phi (4 legs)]`` of shape ``(8, N)`` (robots
+    last), ``real_step_matrix(M) @ x`` is ``z @ M`` in the same layout.
+    """
+    a = matrix.T
+    return np.block([[a.real, -a.imag], [a.imag, a.real]])
+
+
+def advance_phasors(z: np.ndarray, matrix: np.ndarray, rotation: np.ndarray | complex = 1.0) -> np.ndarray:
+    """One step of the coupled oscillators; returns new unit phasors ``(N, 4)``.
+
+    Args:
+        z: ``(N, 4)`` unit phasors.
+        matrix: :func:`step_matrix`.
+        rotation: an extra ``exp(i 2 pi f dt)`` per robot, ``(N, 1)`` (the map is
+            linear, so rotating after the coupling is the same as including it in ``matrix``).
+    """
+    new = (z @ matrix) * rotation
+    return new / np.abs(new)
 
 
 def phase_error(phases: np.ndarray, offsets: np.ndarray) -> np.ndarray:

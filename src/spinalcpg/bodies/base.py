@@ -6,8 +6,8 @@ advances the physics by one control period, and reports the robot's state in
 the package's conventions. Bodies know nothing about tasks, rewards or
 metrics (dm_control's split of physics from task).
 
-Subclasses set the class attributes below and implement
-:meth:`MujocoBody._ctrl_from_command`.
+Subclasses set the class attributes below, the affine command-to-control map
+(``_mix``, ``_bias``: ``ctrl = _mix @ command + _bias``) and ``_reset_pose``.
 """
 
 from __future__ import annotations
@@ -62,7 +62,9 @@ class MujocoBody:
         state_joints: names of the joints reported in ``joint_positions``, in command layout.
 
     Instance attributes set by the subclass constructor before calling
-    :meth:`_finish_init`: ``model`` (``mujoco.MjModel``) and ``control_dt`` (s).
+    :meth:`_finish_init`: ``model`` (``mujoco.MjModel``), ``control_dt`` (s), and
+    ``_mix`` ``(nu, n_commands)`` and ``_bias`` ``(nu,)``: the actuator controls are
+    ``_mix @ command + _bias`` (by name: the subclass builds them from actuator names).
     """
 
     name: str = ""
@@ -106,7 +108,12 @@ class MujocoBody:
         self._geom_leg = np.full(m.ngeom, -1, dtype=np.intp)
         self._geom_leg[self._foot_ids] = np.arange(len(self._foot_ids))
         self.mass = float(m.body_subtreemass[self._trunk_id])
-        self._power = np.empty((self.n_substeps, m.nu))
+        # views into MjData stay valid across mj_step; made once, they cost nothing per step
+        self._ctrl = self.data.ctrl
+        self._force, self._velocity = self.data.actuator_force, self.data.actuator_velocity
+        self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
+        self._power_rows = list(self._power)
+        self._work = np.zeros((self.n_substeps, m.nu))  # sum of the above since reset
         self.reset()
         self.standing_height = float(self.data.xpos[self._trunk_id, 2])
 
@@ -127,7 +134,7 @@ class MujocoBody:
             if rng is None:
                 raise ValueError("rng is required when perturbation > 0")
             self._perturb(rng, perturbation)
-        self.energy_j = 0.0
+        self._work[:] = 0.0
         mujoco.mj_forward(self.model, self.data)
         self._ctrl_from_command(np.zeros(self.n_commands))
         return self.state()
@@ -135,7 +142,7 @@ class MujocoBody:
     def step(self, command: np.ndarray) -> None:
         """Apply ``command`` (layout of :attr:`n_commands`, values in [-1, 1]) for one
         control period of :attr:`control_dt` s, accumulating actuator work in
-        :attr:`energy_j` (J, sum of |force x velocity| dt over actuators and substeps).
+        :attr:`energy_j`.
 
         Raises:
             ValueError: if the command has the wrong shape or a non-finite value
@@ -149,12 +156,17 @@ class MujocoBody:
         # np.minimum/np.maximum: same result as np.clip, at half its call overhead
         self._ctrl_from_command(np.minimum(np.maximum(command, -1.0), 1.0))
         m, d = self.model, self.data
-        force, velocity = d.actuator_force, d.actuator_velocity  # views, valid across mj_step
-        power = self._power  # (n_substeps, nu): one product per substep, reduced once
-        for k in range(self.n_substeps):
+        force, velocity = self._force, self._velocity
+        for row in self._power_rows:
             mujoco.mj_step(m, d)
-            np.multiply(force, velocity, out=power[k])
-        self.energy_j += float(np.abs(power, out=power).sum()) * m.opt.timestep
+            np.multiply(force, velocity, out=row)
+        self._work += np.abs(self._power, out=self._power)
+
+    @property
+    def energy_j(self) -> float:
+        """Actuator work since reset (J): sum of ``|force x velocity| x timestep`` over
+        actuators and physics steps."""
+        return float(self._work.sum()) * self.model.opt.timestep
 
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions."""
@@ -206,7 +218,9 @@ class MujocoBody:
         d.qpos[3:7] = quat
 
     def _ctrl_from_command(self, command: np.ndarray) -> None:
-        raise NotImplementedError
+        # MuJoCo clamps ctrl to each actuator's ctrlrange itself.
+        np.dot(self._mix, command, out=self._ctrl)
+        self._ctrl += self._bias
 
 
 def _name_to_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:

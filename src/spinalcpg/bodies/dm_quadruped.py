@@ -331,10 +331,6 @@ class DmQuadrupedBody(MujocoBody):
         self._finish_init()
 
     # -- MujocoBody hooks --------------------------------------------------------------
-    def _ctrl_from_command(self, command: np.ndarray) -> None:
-        np.dot(self._mix, command, out=self.data.ctrl)
-        self.data.ctrl += self._bias
-
     def _reset_pose(self) -> None:
         m, d = self.model, self.data
         mujoco.mj_resetData(m, d)

@@ -212,19 +212,15 @@ class Go2Body(MujocoBody):
                 m.actuator_biasprm[aid, 2] = -kd
         if sorted(act_ids.tolist()) != list(range(m.nu)):
             raise ValueError("the Go2 model's actuators do not map one-to-one onto the 12 leg joints")
-        # ctrl[act_ids[c]] = home[c] + gain[c] * command[c]  <=>  ctrl = home_a + gain_a * command[perm]
-        order = np.argsort(act_ids)  # order[a] = command index driving actuator a
-        self._cmd_perm = order
-        self._ctrl_home = home[order]
-        self._ctrl_gain = gain[order]
+        # ctrl[act_ids[c]] = home[c] + gain[c] * command[c]
+        self._mix = np.zeros((m.nu, n))
+        self._mix[act_ids, np.arange(n)] = gain
+        self._bias = np.empty(m.nu)
+        self._bias[act_ids] = home
         self._finish_init()
 
     def _reset_pose(self) -> None:
         mujoco.mj_resetDataKeyframe(self.model, self.data, self._home_key)
-
-    def _ctrl_from_command(self, command: np.ndarray) -> None:
-        # MuJoCo clamps ctrl to ctrlrange (= the joint range) itself.
-        self.data.ctrl[:] = self._ctrl_home + self._ctrl_gain * command[self._cmd_perm]
 
 
 def _copy_model(model: mujoco.MjModel) -> mujoco.MjModel:
