@@ -10,6 +10,7 @@ from spinalcpg.conventions import TWO_PI
 from spinalcpg.cpg import BatchedSpinalCPG, SpinalCPG
 from spinalcpg.gaits import GAITS
 from spinalcpg.oscillators import phase_error
+from spinalcpg.waveforms import ELEMENTWISE_MIN_BATCH
 
 
 def test_first_step_by_hand():
@@ -92,6 +93,65 @@ def test_batched_matches_single_and_has_batched_shapes():
     assert tendon.shape == (5, 12)
     with pytest.raises(ValueError, match="steering"):
         batch.compute(0.01, steering=np.zeros(4))
+
+
+STRATEGY_CONFIGS = {
+    "spec": (SpinalCPGConfig(), 3),
+    "shaped-warped": (SpinalCPGConfig(phase_offsets=GAITS["trot"], duty_factor=0.62, stance_power=1.7,
+                                      swing_power=0.6, knee_swing_mult=1.3, knee_stance_mult=0.4,
+                                      maturation_steps=20), 3),
+    "ankle": (SpinalCPGConfig(ankle_amplitude=0.3, knee_swing_mult=0.5, duty_factor=0.4), 4),
+}
+
+
+@pytest.mark.parametrize(("name", "tendons"), [("spec", False), ("spec", True), ("shaped-warped", False),
+                                               ("shaped-warped", True), ("ankle", False)])
+def test_large_batches_compute_what_small_ones_do(name, tendons):
+    """From ELEMENTWISE_MIN_BATCH robots the step is evaluated channel by channel: same numbers."""
+    config, jpl = STRATEGY_CONFIGS[name]
+    n = ELEMENTWISE_MIN_BATCH + 8
+    rng = np.random.default_rng(7)
+    phases = rng.uniform(0, TWO_PI, (n, 4))
+    steering, arousal = rng.uniform(-1, 1, n), rng.uniform(0, 1, n)
+    large = BatchedSpinalCPG(n, 4 * jpl, jpl, config)
+    small = BatchedSpinalCPG(1, 4 * jpl, jpl, config)
+    large.reset(phases)
+    assert large._table.elementwise and not small._table.elementwise
+    robots = [3, n - 1]
+    outputs = {r: [] for r in robots}
+    for r in robots:
+        small.reset(phases[r: r + 1])
+        for k in range(40):
+            step = small.compute_tendon if tendons else small.compute
+            if k < 20:  # scalar inputs, steering changing mid-way
+                outputs[r].append(step(0.01, steering=0.0 if k < 10 else 0.6)[0])
+            else:  # per-robot inputs, as the large batch gets them
+                outputs[r].append(step(0.01, arousal=float(arousal[r]), steering=float(steering[r]))[0])
+    step = large.compute_tendon if tendons else large.compute
+    for k in range(40):
+        if k < 20:
+            out = step(0.01, steering=0.0 if k < 10 else 0.6)
+        else:
+            out = step(0.01, arousal=arousal, steering=steering)
+        assert out.shape == (n, 4 * jpl)
+        for r in robots:
+            np.testing.assert_allclose(out[r], outputs[r][k], atol=1e-12)
+
+
+def test_float32_batches_agree_with_float64():
+    config, jpl = STRATEGY_CONFIGS["shaped-warped"]
+    rng = np.random.default_rng(8)
+    phases = rng.uniform(0, TWO_PI, (64, 4))
+    cpgs = [BatchedSpinalCPG(64, 12, 3, config, dtype=dtype) for dtype in (np.float64, np.float32)]
+    for cpg in cpgs:
+        cpg.reset(phases)
+    for _ in range(300):
+        wide, narrow = (cpg.compute(0.01, steering=0.3) for cpg in cpgs)
+        assert narrow.dtype == np.float32
+        np.testing.assert_allclose(narrow, wide, atol=2e-5)
+    np.testing.assert_allclose(np.abs(cpgs[1].phasors), 1.0, atol=1e-6)
+    with pytest.raises(ValueError, match="dtype"):
+        BatchedSpinalCPG(2, 12, 3, config, dtype=np.int32)
 
 
 def test_gait_transition_has_no_jump():

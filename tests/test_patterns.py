@@ -6,7 +6,8 @@ import pytest
 from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.oscillators import phasors_from_phases
-from spinalcpg.patterns import joint_pattern, tendon_pattern, warp_phase
+from spinalcpg.patterns import warp_phase
+from spinalcpg.waveforms import joint_pattern, tendon_pattern
 
 PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
 

@@ -40,7 +40,8 @@ from spinalcpg.oscillators import (
     real_step_matrix,
     step_matrix,
 )
-from spinalcpg.patterns import COS, SIN, WaveformTable, command_map, commands, waveform_map
+from spinalcpg.patterns import command_map, waveform_map
+from spinalcpg.waveforms import PreparedCommands, WaveformTable, commands
 
 AROUSAL_RANGE = (0.0, 1.0)
 FREQ_SCALE_RANGE = (0.0, 3.0)
@@ -57,6 +58,9 @@ class BatchedSpinalCPG:
             16 for four-joint legs; 12 for ``compute_tendon``).
         joints_per_leg: 3 ([abd, hip, knee]) or 4 ([abd, hip, knee, ankle]).
         config: parameters; ``SpinalCPGConfig()`` (the spec's defaults) if None.
+        dtype: precision of the state and the commands, ``np.float64`` (default) or
+            ``np.float32`` (for large batches: about twice as fast; phases stay unit
+            phasors, commands agree with float64 to about 1e-6).
 
     State (all public, nothing hidden): ``phasors`` ``(N, 4)`` unit complex
     ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
@@ -73,6 +77,7 @@ class BatchedSpinalCPG:
         n_actuators: int,
         joints_per_leg: int = 4,
         config: SpinalCPGConfig | None = None,
+        dtype=np.float64,
     ) -> None:
         if isinstance(n_robots, bool) or not isinstance(n_robots, (int, np.integer)) or n_robots < 1:
             raise ValueError(f"n_robots must be a positive integer, got {n_robots!r}")
@@ -88,6 +93,8 @@ class BatchedSpinalCPG:
         self.n_actuators = int(n_actuators)
         self.joints_per_leg = int(joints_per_leg)
         self.config = config or SpinalCPGConfig()
+        self.dtype = dtype
+        WaveformTable(waveform_map(self.config, self.joints_per_leg - 1), 1, dtype)  # validates dtype
         self._waves = waveform_map(self.config, self.joints_per_leg - 1)
         self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
@@ -106,7 +113,8 @@ class BatchedSpinalCPG:
                 raise ValueError(
                     f"phases must be finite with shape ({self.n_robots}, {N_LEGS}), got {phases!r}"
                 )
-        self._table = WaveformTable(self._waves, self.n_robots)
+        rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
+        self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
         self.phasors = phasors_from_phases(phases)
         self.steps = 0
         self._transition: tuple[np.ndarray, np.ndarray, float, float] | None = None
@@ -115,16 +123,14 @@ class BatchedSpinalCPG:
     @property
     def phasors(self) -> np.ndarray:
         """Leg phasors ``exp(i phase)``, shape ``(N, 4)`` (a copy; assign to set them)."""
-        return (self._table.values[COS] + 1j * self._table.values[SIN]).T
+        return self._table.phasors()
 
     @phasors.setter
     def phasors(self, z: np.ndarray) -> None:
         z = np.asarray(z, dtype=complex)
         if z.shape != (self.n_robots, N_LEGS) or not np.all(np.isfinite(z)) or np.any(z == 0):
             raise ValueError(f"phasors must be finite, non-zero, shape ({self.n_robots}, {N_LEGS}), got {z!r}")
-        z = z / np.abs(z)
-        self._table.values[COS] = z.real.T
-        self._table.values[SIN] = z.imag.T
+        self._table.set_phasors(z / np.abs(z))
 
     @property
     def phases(self) -> np.ndarray:
@@ -213,13 +219,13 @@ class BatchedSpinalCPG:
             # the oscillator step and the waveform read-out in one (Q x 4, 8) matrix
             rotation = 1.0 if per_robot else cmath.exp(1j * turn)
             matrix = real_step_matrix(step_matrix(rotation, self._unshift, key[1]))
-            self._step_readout = self._waves.readout @ matrix
+            self._step_readout = self._table.step_readout(matrix)
             self._step_key = key
         table = self._table
         state = table.state
         if per_robot:
             z = (state[:N_LEGS] + 1j * state[N_LEGS:]) * np.exp(1j * turn)
-            state = np.concatenate((z.real, z.imag))
+            state = np.concatenate((z.real, z.imag)).astype(table.dtype)
         np.dot(self._step_readout, state, out=table.readout)
         table.fill()
         self.steps += 1
@@ -228,9 +234,9 @@ class BatchedSpinalCPG:
         if amplitude.__class__ is float and steering.__class__ is float:
             key = (amplitude, steering, tendons)
             if key != self._command_key:
-                self._command_matrix = cmap.matrix(amplitude, steering)
+                self._prepared = PreparedCommands(cmap, amplitude, steering, table)
                 self._command_key = key
-            return commands(table, cmap, amplitude, steering, self._command_matrix)
+            return commands(table, cmap, amplitude, steering, self._prepared)
         return commands(table, cmap, amplitude, steering)
 
     def _step_transition(self, dt: float) -> None:

@@ -121,10 +121,12 @@ class WaveformMap:
         terms: T, the phase-shifted terms (hip, knee(, ankle)).
         leads: ``(T,)`` their phase leads over the hip (rad): 0, knee_offset(, ankle_offset).
         duty_factor: the config's; ``warped`` is True unless it is 0.5.
+        rows: ``(Q - 2, 2)``: channels read out linearly from each leg's state, as
+            coefficients of (cos, sin). Unwarped: the ``S_t`` (Q = 2 + T); warped: cos
+            and sin of the phase from the stance centre (Q = 4).
         readout: ``(Q x 4, 8)``: from ``[cos(phase) x 4, sin(phase) x 4]`` to the
-            table's first ``Q`` channels (un-normalised when applied to an
-            un-normalised state). Unwarped: cos, sin and the ``S_t`` (Q = 2 + T);
-            warped: cos, sin, and cos, sin of the phase from the stance centre (Q = 4).
+            state and the read-out channels (un-normalised when applied to an
+            un-normalised state).
     """
 
     def __init__(self, c: SpinalCPGConfig, terms: int) -> None:
@@ -135,10 +137,10 @@ class WaveformMap:
         eye = np.eye(N_LEGS)
         if self.warped:
             cc, sc = np.cos(stance_centre(c.duty_factor)), np.sin(stance_centre(c.duty_factor))
-            rows = [(1.0, 0.0), (0.0, 1.0), (cc, sc), (-sc, cc)]  # (coefficient of cos, of sin)
+            self.rows = np.array([(cc, sc), (-sc, cc)])  # (coefficient of cos, of sin)
         else:
-            rows = [(1.0, 0.0), (0.0, 1.0)] + [(np.sin(lead), np.cos(lead)) for lead in self.leads]
-        self.readout = np.block([[a * eye, b * eye] for a, b in rows])
+            self.rows = np.array([(np.sin(lead), np.cos(lead)) for lead in self.leads])
+        self.readout = np.block([[a * eye, b * eye] for a, b in [(1.0, 0.0), (0.0, 1.0), *self.rows]])
 
 
 class CommandMap:
@@ -179,6 +181,16 @@ class CommandMap:
             stride = c.steering_stride_gain * LEG_SIDE[leg]
             for row in (hip_row, (3 + terms) * N_LEGS + leg):
                 self.per_steering[row, col[1]] = stride * self.straight[row, col[1]]
+        #: per-leg blocks ``(channel, leg, slot)`` of the two matrices (see :meth:`per_leg`)
+        self.straight_blocks = self.per_leg(self.straight)
+        self.steering_blocks = self.per_leg(self.per_steering)
+        used = self.straight_blocks != 0
+        used_steered = used | (self.steering_blocks != 0)
+        #: per joint slot, the channels that contribute to it, without / with steering
+        self.slot_channels = {False: _channels_per_slot(used), True: _channels_per_slot(used_steered)}
+        #: the terms t whose rectified channel max(S_t, 0) this map reads
+        self.rectified = [t for t in range(terms) if used_steered[3 + terms + t].any()]
+        self._cast: dict[np.dtype, tuple[np.ndarray, np.ndarray]] = {}
         self.bound_straight = _bound(self.straight, terms)
         self.bound_steering = _bound(self.per_steering, terms)
 
@@ -188,11 +200,36 @@ class CommandMap:
             return amplitude * self.straight
         return amplitude * (self.straight + steering * self.per_steering)
 
+    def blocks(self, amplitude: float, steering: float) -> np.ndarray:
+        """The per-leg blocks of :meth:`matrix`."""
+        if steering == 0.0:
+            return amplitude * self.straight_blocks
+        return amplitude * (self.straight_blocks + steering * self.steering_blocks)
+
+    def cast_blocks(self, dtype: np.dtype) -> tuple[np.ndarray, np.ndarray]:
+        """``(straight_blocks, steering_blocks)`` in ``dtype`` (cached)."""
+        if dtype not in self._cast:
+            self._cast[dtype] = (self.straight_blocks.astype(dtype), self.steering_blocks.astype(dtype))
+        return self._cast[dtype]
+
+    @staticmethod
+    def per_leg(matrix: np.ndarray) -> np.ndarray:
+        """A command matrix's per-leg blocks ``(channel, leg, slot)``: commands are per leg
+        (the matrix is block-diagonal in the legs), ``command[leg, j] = sum over channels of
+        blocks[channel, leg, j] x table[channel, leg]``."""
+        legs = np.arange(N_LEGS)
+        return matrix.reshape(-1, N_LEGS, N_LEGS, matrix.shape[1] // N_LEGS)[:, legs, legs, :]
+
     def may_clip(self, amplitude, steering) -> bool:
         """Whether some command could leave [-1, 1] (conservative: False guarantees it cannot)."""
         a = amplitude if isinstance(amplitude, float) else float(np.max(amplitude))
         s = abs(steering) if isinstance(steering, float) else float(np.max(np.abs(steering)))
         return a * (self.bound_straight + s * self.bound_steering) > 1.0
+
+
+def _channels_per_slot(used: np.ndarray) -> list[list[int]]:
+    """For each slot j of ``used`` ``(channel, leg, slot)``, the channels used by some leg."""
+    return [np.flatnonzero(used[:, :, j].any(axis=1)).tolist() for j in range(used.shape[-1])]
 
 
 def _bound(k: np.ndarray, terms: int) -> float:
@@ -218,122 +255,3 @@ def waveform_map(config: SpinalCPGConfig, terms: int) -> WaveformMap:
 def command_map(config: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> CommandMap:
     """The (cached) :class:`CommandMap` of a config."""
     return CommandMap(config, joints_per_leg, tendons)
-
-
-class WaveformTable:
-    """The waveform table of ``N`` robots, with the scratch space to refill it in place.
-
-    Attributes:
-        values: ``(n_channels, 4, N)``, the table (channel 0, 1: the oscillator state).
-        state: ``(8, N)`` view of channels 0 and 1: ``[cos phase x 4; sin phase x 4]``.
-        readout: ``(Q x 4, N)``: where a step writes ``readout_matrix @ state`` (the
-            un-normalised new state and its linear read-out, see :class:`WaveformMap`)
-            before :meth:`fill`.
-        flat: ``(N, n_channels x 4)`` view of ``values``, the left operand of the commands.
-    """
-
-    def __init__(self, wmap: WaveformMap, n_robots: int) -> None:
-        terms, n = wmap.terms, n_robots
-        self.wmap = wmap
-        self.values = np.empty((n_channels(terms), N_LEGS, n))
-        self.state = self.values[:2].reshape(2 * N_LEGS, n)
-        self.readout = np.empty((len(wmap.readout), n))
-        self.flat = self.values.reshape(-1, n).T
-        q = self.readout.reshape(-1, N_LEGS, n)
-        v = self.values
-        # views, made once: a step is then a few ufunc calls on preallocated memory
-        self._q_cos, self._q_sin = q[COS], q[SIN]
-        self._q_normalised, self._normalised = (q[:2], v[:2]) if wmap.warped else (q, v[: 2 + terms])
-        self._q_centred = (q[3], q[2])
-        self._cos, self._sin = v[COS], v[SIN]
-        self._waves, self._bump, self._rect = v[2: 2 + terms], v[2 + terms], v[3 + terms:]
-        self._norm = np.empty((N_LEGS, n))
-        self._scratch = np.empty((N_LEGS, n))
-        self._leads = wmap.leads[:, None, None]
-        self._vector_norm = n >= _VECTOR_NORM_MIN_BATCH
-
-    def fill(self) -> None:
-        """Normalise the state in :attr:`readout` per leg and derive every channel from it."""
-        if self._vector_norm:
-            norm = np.multiply(self._q_cos, self._q_cos, out=self._norm)
-            norm += np.multiply(self._q_sin, self._q_sin, out=self._scratch)
-            np.sqrt(norm, out=norm)
-        else:
-            norm = np.hypot(self._q_cos, self._q_sin, out=self._norm)
-        np.divide(self._q_normalised, norm, out=self._normalised)
-        if self.wmap.warped:
-            centred = np.arctan2(*self._q_centred, out=self._scratch)  # scale-free: no need to normalise
-            psi = warp_centred(centred, self.wmap.duty_factor, out=self._norm)
-            np.sin(np.add(psi, self._leads, out=self._waves), out=self._waves)
-        # cos <= 1 exactly after the division (the norm is >= |cos| as rounded), so no NaN
-        np.sqrt(np.subtract(1.0, self._cos, out=self._bump), out=self._bump)
-        np.maximum(self._waves, 0.0, out=self._rect)
-
-
-def commands(table: WaveformTable, cmap: CommandMap, amplitude, steering,
-             matrix: np.ndarray | None = None) -> np.ndarray:
-    """Commands ``(N, 4 J)`` in [-1, 1] from a filled waveform table.
-
-    Args:
-        table: the filled :class:`WaveformTable`.
-        cmap: the config's :class:`CommandMap`.
-        amplitude: ``a`` >= 0, a float or ``(N,)``.
-        steering: in [-1, 1], a float or ``(N,)``.
-        matrix: ``cmap.matrix(amplitude, steering)`` if already at hand (scalar inputs only).
-    """
-    flat = table.flat
-    if isinstance(amplitude, float) and isinstance(steering, float):
-        out = np.dot(flat, cmap.matrix(amplitude, steering) if matrix is None else matrix)
-    else:
-        out = flat @ cmap.straight
-        if not (isinstance(steering, float) and steering == 0.0):
-            out += np.reshape(steering, (-1, 1)) * (flat @ cmap.per_steering)
-        out *= np.reshape(amplitude, (-1, 1))
-    if cmap.may_clip(amplitude, steering):
-        np.minimum(out, 1.0, out=out)
-        np.maximum(out, -1.0, out=out)
-    return out
-
-
-def waveform_table(z: np.ndarray, wmap: WaveformMap) -> WaveformTable:
-    """The filled waveform table of ``(N, 4)`` unit phasors."""
-    table = WaveformTable(wmap, len(z))
-    np.dot(wmap.readout, np.concatenate((z.real.T, z.imag.T)), out=table.readout)
-    table.fill()
-    return table
-
-
-def joint_pattern(
-    z: np.ndarray,
-    config: SpinalCPGConfig,
-    amplitude: np.ndarray | float,
-    steering: np.ndarray | float,
-    joints_per_leg: int,
-) -> np.ndarray:
-    """Per-joint commands ``(N, 4 x joints_per_leg)``, leg-major: [abd, hip, knee(, ankle)] per leg.
-
-    Args:
-        z: ``(N, 4)`` oscillator phasors ``exp(i phase)``.
-        config: the CPG parameters.
-        amplitude: amplitude pipeline value ``a`` (>= 0), a float or ``(N,)``.
-        steering: steering in [-1, 1] (+ turns right), a float or ``(N,)``.
-        joints_per_leg: 3 (abd, hip, knee) or 4 (with ankle).
-    """
-    table = waveform_table(z, waveform_map(config, joints_per_leg - 1))
-    return commands(table, command_map(config, joints_per_leg, False), amplitude, steering)
-
-
-def tendon_pattern(
-    z: np.ndarray,
-    config: SpinalCPGConfig,
-    amplitude: np.ndarray | float,
-    steering: np.ndarray | float,
-) -> np.ndarray:
-    """Per-channel commands ``(N, 12)``, leg-major: [yaw, lift, extend] per leg.
-
-    The same formulas as :func:`joint_pattern`, assigned by function: yaw is the
-    abduction term (foot away from the midline), lift is the knee term (the foot
-    rises in swing), extend is the hip term (the foot pushes rearward in stance).
-    """
-    table = waveform_table(z, waveform_map(config, 2))
-    return commands(table, command_map(config, 3, True), amplitude, steering)
