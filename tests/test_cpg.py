@@ -214,3 +214,35 @@ def test_any_finite_input_gives_finite_commands_in_range(dt, arousal, freq_scale
     if jpl == 3:
         out = cpg.compute_tendon(dt, arousal, freq_scale, amp_scale, steering)
         assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)
+
+
+@settings(max_examples=60, deadline=None)
+@given(
+    amplitudes=st.lists(st.floats(0.0, 2.0), min_size=4, max_size=4),
+    gains=st.lists(st.floats(0.0, 3.0), min_size=4, max_size=4),
+    steering_gains=st.lists(st.floats(0.0, 1.0), min_size=2, max_size=2),
+    duty=st.sampled_from([0.5, 0.3, 0.71]),
+    max_amplitude=st.floats(0.0, 2.0),
+    n=st.sampled_from([1, ELEMENTWISE_MIN_BATCH + 3]),
+    dtype=st.sampled_from([np.float64, np.float32]),
+    seed=st.integers(0, 2**16),
+)
+def test_commands_stay_in_range_whether_or_not_the_bound_skips_the_clip(
+        amplitudes, gains, steering_gains, duty, max_amplitude, n, dtype, seed):
+    """The clip is skipped only where a bound proves it unnecessary: check that bound."""
+    c = SpinalCPGConfig(abd_amplitude=amplitudes[0], hip_amplitude=amplitudes[1], knee_amplitude=amplitudes[2],
+                        ankle_amplitude=amplitudes[3], stance_power=gains[0], swing_power=gains[1],
+                        knee_swing_mult=gains[2], knee_stance_mult=gains[3], steering_stride_gain=steering_gains[0],
+                        steering_abd_gain=steering_gains[1], duty_factor=duty, base_amplitude=0.0,
+                        max_amplitude=max_amplitude, maturation_steps=0)
+    rng = np.random.default_rng(seed)
+    cpg = BatchedSpinalCPG(n, 16, 4, c, dtype=dtype)
+    cpg.reset(rng.uniform(0, TWO_PI, (n, 4)))
+    for k in range(6):
+        if k % 2:
+            out = cpg.compute(0.01, arousal=rng.uniform(0, 1, n), amp_scale=rng.uniform(0, 2, n),
+                              steering=rng.uniform(-1, 1, n))
+        else:
+            out = cpg.compute(0.01, arousal=float(rng.uniform(0, 1)), amp_scale=float(rng.uniform(0, 2)),
+                              steering=float(rng.uniform(-1, 1)))
+        assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)

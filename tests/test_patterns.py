@@ -6,7 +6,7 @@ import pytest
 from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.oscillators import phasors_from_phases
-from spinalcpg.patterns import warp_phase
+from spinalcpg.patterns import warp_centred, warp_knots, warp_phase
 from spinalcpg.waveforms import joint_pattern, tendon_pattern
 
 PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
@@ -58,6 +58,8 @@ def test_duty_factor_warp():
     u = np.mod(phases + np.pi / 2, 2 * np.pi)
     by_hand = np.where(u < 2 * np.pi * 0.7, u / 1.4, np.pi + (u - 2 * np.pi * 0.7) / 0.6) - np.pi / 2
     np.testing.assert_allclose(np.exp(1j * warped), np.exp(1j * by_hand), atol=1e-12)
+    centred = np.linspace(-np.pi, np.pi, 1001)  # the knots small batches interpolate give the same warp
+    np.testing.assert_allclose(np.interp(centred, *warp_knots(0.7)), warp_centred(centred, 0.7), atol=1e-12)
     stance = np.mean(np.cos(warped) > 0)  # hip rising: stance
     assert stance == pytest.approx(0.7, abs=0.002)
     # continuous: no step larger than the slowest warp's slope allows

@@ -1,8 +1,9 @@
 """The spinal CPG: coupled leg oscillators plus pattern formation, batched.
 
 :class:`BatchedSpinalCPG` steps N robots at once with one numpy call per
-operation (no Python loop over robots or legs); :class:`SpinalCPG` is the
-specification's single-robot API, a thin wrapper over a batch of one.
+operation (no Python loop over robots or legs; how a step is evaluated:
+:mod:`spinalcpg.waveforms`); :class:`SpinalCPG` is the specification's
+single-robot API, a thin wrapper over a batch of one.
 
 Inputs of ``compute`` / ``compute_tendon`` (scalars, or shape ``(N,)`` for a batch):
 
@@ -41,7 +42,7 @@ from spinalcpg.oscillators import (
     step_matrix,
 )
 from spinalcpg.patterns import command_map, waveform_map
-from spinalcpg.waveforms import PreparedCommands, WaveformTable, commands
+from spinalcpg.waveforms import PreparedCommands, WaveformTable, check_dtype, commands
 
 AROUSAL_RANGE = (0.0, 1.0)
 FREQ_SCALE_RANGE = (0.0, 3.0)
@@ -60,15 +61,15 @@ class BatchedSpinalCPG:
         config: parameters; ``SpinalCPGConfig()`` (the spec's defaults) if None.
         dtype: precision of the state and the commands, ``np.float64`` (default) or
             ``np.float32`` (for large batches: about twice as fast; phases stay unit
-            phasors, commands agree with float64 to about 1e-6).
+            phasors, commands agree with float64 to about 1e-5).
 
     State (all public, nothing hidden): ``phasors`` ``(N, 4)`` unit complex
     ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
     compute calls since reset (the batch steps together), ``offsets`` ``(4,)`` the gait the
     coupling pulls toward (cycles), and a gait transition in progress, if any.
-    The phasors live in the first two channels of the pattern layer's waveform
-    table (:mod:`spinalcpg.patterns`); the rest of the table and the cached step
-    and command matrices are derived from them and from the inputs.
+    The phasors live in the first two channels of the waveform table
+    (:mod:`spinalcpg.waveforms`); the rest of the table and the cached step and
+    command matrices are derived from them and from the inputs.
     """
 
     def __init__(
@@ -93,8 +94,7 @@ class BatchedSpinalCPG:
         self.n_actuators = int(n_actuators)
         self.joints_per_leg = int(joints_per_leg)
         self.config = config or SpinalCPGConfig()
-        self.dtype = dtype
-        WaveformTable(waveform_map(self.config, self.joints_per_leg - 1), 1, dtype)  # validates dtype
+        self.dtype = check_dtype(dtype)
         self._waves = waveform_map(self.config, self.joints_per_leg - 1)
         self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):

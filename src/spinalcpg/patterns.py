@@ -1,8 +1,9 @@
 """From oscillator phases to joint commands: the CPG's pattern formation layer.
 
-Pure functions, batched over robots. With the default config (duty factor 0.5,
-powers and multipliers 1, no steering) the formulas are exactly the
-specification's, with ``a`` the amplitude pipeline's value:
+The linear maps that define the commands, derived once per config (evaluated,
+in place and batched, by :mod:`spinalcpg.waveforms`). With the default config
+(duty factor 0.5, powers and multipliers 1, no steering) the formulas are
+exactly the specification's, with ``a`` the amplitude pipeline's value:
 
     hip  = sin(phase)               x hip_amplitude  x a
     knee = sin(phase + knee_offset) x knee_amplitude x a
@@ -49,9 +50,10 @@ channel     waveform (``psi``: the duty-factor-warped phase)
 
 (``T`` = joints per leg - 1.) Commands are ``table^T @ K`` with ``K`` derived once
 per config (:class:`CommandMap`). Without a duty-factor warp the ``S_t`` are
-linear in ``(cos, sin)``, so the oscillator step and their read-out are one
+linear in ``(cos, sin)``, so the oscillator step and their read-out can be one
 matrix product (:class:`WaveformMap`), and a step of any batch size is a
-handful of numpy calls on preallocated memory (:class:`WaveformTable`).
+handful of numpy calls on preallocated memory
+(:class:`spinalcpg.waveforms.WaveformTable`).
 """
 
 from __future__ import annotations
@@ -70,9 +72,8 @@ TENDON_FROM_JOINT = (0, 2, 1)
 COS, SIN = 0, 1
 #: Largest value of the bump channel, sqrt(1 - cos(phase)) (the other channels: 1).
 _BUMP_MAX = np.sqrt(2.0)
-#: Batches at least this large normalise with sqrt(x^2 + y^2) (vectorised) instead of
-#: np.hypot (libm, about 10x slower per element, but one call instead of four).
-_VECTOR_NORM_MIN_BATCH = 32
+#: Slack of the clip test for the rounding of a float32 command (about 1e-7 per term).
+_ROUNDING_MARGIN = 1e-5
 
 
 def n_channels(terms: int) -> int:
@@ -103,6 +104,12 @@ def warp_centred(centred: np.ndarray, duty_factor: float, out: np.ndarray | None
     return psi
 
 
+def warp_knots(duty_factor: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, psi)`` knots of :func:`warp_centred` on [-pi, pi]: it is ``np.interp(centred, x, psi)``."""
+    edge = np.pi * duty_factor
+    return np.array([-np.pi, -edge, edge, np.pi]), np.array([-np.pi, -_HALF_PI, _HALF_PI, np.pi])
+
+
 def warp_phase(phases: np.ndarray, duty_factor: float) -> np.ndarray:
     """Warp phases (rad) so the stance half (sin rising) lasts ``duty_factor`` of the cycle.
 
@@ -120,7 +127,8 @@ class WaveformMap:
     Attributes:
         terms: T, the phase-shifted terms (hip, knee(, ankle)).
         leads: ``(T,)`` their phase leads over the hip (rad): 0, knee_offset(, ankle_offset).
-        duty_factor: the config's; ``warped`` is True unless it is 0.5.
+        duty_factor: the config's; ``warped`` is True unless it is 0.5; ``knots``:
+            :func:`warp_knots`.
         rows: ``(Q - 2, 2)``: channels read out linearly from each leg's state, as
             coefficients of (cos, sin). Unwarped: the ``S_t`` (Q = 2 + T); warped: cos
             and sin of the phase from the stance centre (Q = 4).
@@ -134,6 +142,7 @@ class WaveformMap:
         self.leads = np.array([0.0, c.knee_offset, c.ankle_offset][:terms])
         self.duty_factor = c.duty_factor
         self.warped = c.duty_factor != 0.5
+        self.knots = warp_knots(c.duty_factor)
         eye = np.eye(N_LEGS)
         if self.warped:
             cc, sc = np.cos(stance_centre(c.duty_factor)), np.sin(stance_centre(c.duty_factor))
@@ -224,7 +233,7 @@ class CommandMap:
         """Whether some command could leave [-1, 1] (conservative: False guarantees it cannot)."""
         a = amplitude if isinstance(amplitude, float) else float(np.max(amplitude))
         s = abs(steering) if isinstance(steering, float) else float(np.max(np.abs(steering)))
-        return a * (self.bound_straight + s * self.bound_steering) > 1.0
+        return a * (self.bound_straight + s * self.bound_steering) > 1.0 - _ROUNDING_MARGIN
 
 
 def _channels_per_slot(used: np.ndarray) -> list[list[int]]:

@@ -45,6 +45,17 @@ ELEMENTWISE_MIN_BATCH = 32
 DTYPES = (np.float64, np.float32)
 
 
+def check_dtype(dtype) -> np.dtype:
+    """``dtype`` as a numpy dtype if it is one of :data:`DTYPES`; ValueError naming it otherwise."""
+    try:
+        found = np.dtype(dtype)
+    except TypeError:
+        found = None
+    if found not in [np.dtype(d) for d in DTYPES]:
+        raise ValueError(f"dtype must be float64 or float32, got {dtype!r}")
+    return found
+
+
 class WaveformTable:
     """The waveform table of ``N`` robots, with the scratch space to refill it in place.
 
@@ -65,11 +76,9 @@ class WaveformTable:
 
     def __init__(self, wmap: WaveformMap, n_robots: int, dtype=np.float64,
                  rectified: list[int] | None = None) -> None:
-        if np.dtype(dtype) not in [np.dtype(d) for d in DTYPES]:
-            raise ValueError(f"dtype must be float64 or float32, got {dtype!r}")
         terms, n = wmap.terms, n_robots
         self.wmap = wmap
-        self.dtype = np.dtype(dtype)
+        self.dtype = check_dtype(dtype)
         self.elementwise = n >= ELEMENTWISE_MIN_BATCH
         self.values = np.zeros((n_channels(terms), N_LEGS, n), self.dtype)
         self.state = self.values[:2].reshape(2 * N_LEGS, n)
@@ -122,7 +131,10 @@ class WaveformTable:
                     target += np.multiply(self._cos, a, out=self._scratch)
         if self.wmap.warped:
             centred = np.arctan2(*self._centred, out=self._scratch)  # scale-free: no need to normalise
-            psi = warp_centred(centred, self.wmap.duty_factor, out=self._norm)
+            if self.elementwise:  # five passes of vectorised arithmetic
+                psi = warp_centred(centred, self.wmap.duty_factor, out=self._norm)
+            else:  # one call, where call overhead is what counts (np.interp searches per element)
+                psi = np.interp(centred, *self.wmap.knots)
             np.sin(np.add(psi, self._leads, out=self._waves), out=self._waves)
         # cos <= 1 exactly after the division (the norm is >= |cos| as rounded), so no NaN
         np.sqrt(np.subtract(1.0, self._cos, out=self._bump), out=self._bump)
