@@ -38,6 +38,8 @@ Frames and signs
 
 from __future__ import annotations
 
+import math
+
 import numpy as np
 
 LEGS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
@@ -90,16 +92,18 @@ def yaw_from_quaternion(quat: np.ndarray) -> float:
     This is the yaw of the body's x axis projected on the ground plane, which is
     well defined whatever the roll and pitch (never read the heading off ``w``).
     """
-    w, x, y, z = (float(v) for v in quat)
-    return float(np.arctan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z)))
+    w, x, y, z = np.asarray(quat, dtype=float).tolist()
+    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
 
 
 def up_z_from_quaternion(quat: np.ndarray) -> float:
     """z component of the body's up axis in the world frame (1 upright, -1 upside down)."""
-    _, x, y, _ = (float(v) for v in quat)
+    _, x, y, _ = np.asarray(quat, dtype=float).tolist()
     return 1.0 - 2.0 * (x * x + y * y)
 
 
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
-    """Wrap an angle (rad) to (-pi, pi]."""
+    """Wrap an angle (rad) to (-pi, pi]; a float for a float."""
+    if isinstance(angle, float):
+        return math.pi - (math.pi - angle) % TWO_PI  # Python's % has the divisor's sign: [0, 2 pi)
     return np.pi - np.mod(np.pi - np.asarray(angle), TWO_PI)

@@ -102,13 +102,14 @@ class MujocoBody:
         joint_ids = [_name_to_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in self.state_joints]
         self._qpos_adr = m.jnt_qposadr[joint_ids]
         self._qvel_adr = m.jnt_dofadr[joint_ids]
-        self._floor_ids = np.flatnonzero(m.geom_bodyid == 0)
-        # Lookups for foot_contacts: is each geom a floor (world) geom; which leg owns it (-1: none).
-        self._geom_is_floor = m.geom_bodyid == 0
-        self._geom_leg = np.full(m.ngeom, -1, dtype=np.intp)
-        self._geom_leg[self._foot_ids] = np.arange(len(self._foot_ids))
+        # Lookups for foot_contacts: the floor (world) geoms, and the leg of each foot geom.
+        self._floor_geoms = frozenset(np.flatnonzero(m.geom_bodyid == 0).tolist())
+        self._foot_leg = {int(g): leg for leg, g in enumerate(self._foot_ids)}
         self.mass = float(m.body_subtreemass[self._trunk_id])
         # views into MjData stay valid across mj_step; made once, they cost nothing per step
+        d = self.data
+        self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
+        self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = self.data.ctrl
         self._force, self._velocity = self.data.actuator_force, self.data.actuator_velocity
         self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
@@ -171,35 +172,33 @@ class MujocoBody:
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions."""
         d = self.data
-        quat = d.xquat[self._trunk_id]
+        quat = self._trunk_xquat
         vel = np.empty(6)
         mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, self._trunk_id, vel, 0)
+        position = self._trunk_xpos.copy()
         return BodyState(
-            time=float(d.time),
-            position=d.xpos[self._trunk_id].copy(),
+            time=d.time,
+            position=position,
             yaw=yaw_from_quaternion(quat),
             up_z=up_z_from_quaternion(quat),
-            height=float(d.xpos[self._trunk_id, 2]),
-            linear_velocity=vel[3:].copy(),
+            height=float(position[2]),
+            linear_velocity=vel[3:],
             yaw_rate=float(vel[2]),
-            joint_positions=d.qpos[self._qpos_adr].copy(),
-            joint_velocities=d.qvel[self._qvel_adr].copy(),
+            joint_positions=self._qpos[self._qpos_adr],  # fancy indexing: copies
+            joint_velocities=self._qvel[self._qvel_adr],
             foot_contacts=self.foot_contacts(),
         )
 
     def foot_contacts(self) -> np.ndarray:
         """Per leg (FL, FR, RL, RR): True where the foot geom touches a floor geom."""
-        d = self.data
-        n = d.ncon
         out = np.zeros(len(LEGS), dtype=bool)
-        if n == 0:
-            return out
-        g1 = d.contact.geom1[:n]
-        g2 = d.contact.geom2[:n]
-        # a foot-floor contact has the floor on one side and a foot on the other
-        leg = np.where(self._geom_is_floor[g1], self._geom_leg[g2], self._geom_leg[g1])
-        leg = leg[(self._geom_is_floor[g1] | self._geom_is_floor[g2]) & (leg >= 0)]
-        out[leg] = True
+        n = self.data.ncon
+        if n:  # a handful of contacts: a loop over them beats array bookkeeping
+            floor, foot_leg = self._floor_geoms, self._foot_leg
+            for a, b in self.data.contact.geom[:n].tolist():
+                leg = foot_leg.get(b) if a in floor else foot_leg.get(a) if b in floor else None
+                if leg is not None:
+                    out[leg] = True
         return out
 
     # -- for subclasses ---------------------------------------------------------------

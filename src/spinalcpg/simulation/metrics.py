@@ -24,6 +24,7 @@ drift, heading change) are summed over segments.
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -80,22 +81,22 @@ class SegmentTracker:
         """Begin a segment (at reset) at trunk ``position`` (m) and heading ``yaw`` (rad)."""
         self._origin = position[:2].copy()
         if self.steps == 0:
-            self._start = position[:2].copy()
+            self._start = (float(position[0]), float(position[1]))
         self._yaw0 = yaw
         self._last_yaw = yaw
         self._unwrapped = 0.0
-        self._last_xy = position[:2].copy()
+        self._last_xy = (float(position[0]), float(position[1]))
         c, s = np.cos(yaw), np.sin(yaw)
         self._rot = np.array([[c, s], [-s, c]])  # world -> segment frame
 
     def step(self, position: np.ndarray, yaw: float, contacts: np.ndarray) -> None:
         """Record one control step's trunk ``position``, ``yaw`` and foot ``contacts``."""
-        xy = position[:2]
-        self.path += float(np.hypot(*(xy - self._last_xy)))
-        self._last_xy = xy.copy()
-        self._unwrapped += float(wrap_angle(yaw - self._last_yaw))
+        x, y = float(position[0]), float(position[1])
+        self.path += math.hypot(x - self._last_xy[0], y - self._last_xy[1])
+        self._last_xy = (x, y)
+        self._unwrapped += wrap_angle(yaw - self._last_yaw)
         self._last_yaw = yaw
-        self.max_distance = max(self.max_distance, float(np.hypot(*(xy - self._start))))
+        self.max_distance = max(self.max_distance, math.hypot(x - self._start[0], y - self._start[1]))
         self.contact_steps += contacts
         self.steps += 1
 
