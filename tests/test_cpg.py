@@ -150,6 +150,8 @@ def test_float32_batches_agree_with_float64():
         assert narrow.dtype == np.float32
         np.testing.assert_allclose(narrow, wide, atol=2e-5)
     np.testing.assert_allclose(np.abs(cpgs[1].phasors), 1.0, atol=1e-6)
+    small = BatchedSpinalCPG(2, 12, 3, config, dtype=np.float32)  # the dense strategy keeps float32 too
+    assert small.compute(0.01, steering=np.array([0.2, -0.4])).dtype == np.float32
     with pytest.raises(ValueError, match="dtype"):
         BatchedSpinalCPG(2, 12, 3, config, dtype=np.int32)
 

@@ -202,6 +202,7 @@ def commands(table: WaveformTable, cmap: CommandMap, amplitude, steering,
             if steered:
                 out += np.reshape(steering, (-1, 1)) * (table.flat @ cmap.per_steering)
             out *= np.reshape(amplitude, (-1, 1))
+            out = out.astype(table.dtype, copy=False)  # the maps are float64
         may_clip = cmap.may_clip(amplitude, steering)
     if may_clip:
         np.minimum(out, 1.0, out=out)
