@@ -1,3 +1,4 @@
+import copy
 import math
 
 import numpy as np
@@ -248,3 +249,12 @@ def test_commands_stay_in_range_whether_or_not_the_bound_skips_the_clip(
             out = cpg.compute(0.01, arousal=float(rng.uniform(0, 1)), amp_scale=float(rng.uniform(0, 2)),
                               steering=float(rng.uniform(-1, 1)))
         assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)
+
+
+def test_a_copied_batch_of_cpgs_is_independent():
+    batch = BatchedSpinalCPG(ELEMENTWISE_MIN_BATCH + 1, 12, 3, dtype=np.float32)
+    batch.compute(0.01)
+    twin = copy.deepcopy(batch)
+    np.testing.assert_array_equal(twin.compute(0.01), batch.compute(0.01))
+    twin.compute(0.01)  # one step ahead now
+    assert not np.array_equal(twin.compute(0.01), batch.compute(0.01))

@@ -1,3 +1,6 @@
+import copy
+import pickle
+
 import numpy as np
 import pytest
 
@@ -5,7 +8,7 @@ pytest.importorskip("mujoco_menagerie")
 
 from spinalcpg.bodies import make_body  # noqa: E402
 from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.presets import default_config  # noqa: E402
+from spinalcpg.presets import default_config, make_walker  # noqa: E402
 from spinalcpg.simulation.rollout import Descending, run_rollout  # noqa: E402
 
 
@@ -66,3 +69,29 @@ def test_trace_and_descending_function(go2):
     np.testing.assert_allclose(tr.amp_scale, 0.8)
     assert np.all(np.isnan(tr.cpg_weight))
     np.testing.assert_allclose(tr.time_s, np.arange(1, n + 1) * go2.control_dt)
+
+
+@pytest.mark.parametrize("robot", ["go2", "dm-quadruped"])
+def test_copied_and_pickled_walkers_step_like_the_original_and_apart_from_it(robot):
+    """Bodies and CPGs keep views into their own buffers: a copy must get its own, rebuilt."""
+    body, cpg = make_walker(robot, "trot")
+    step = cpg.compute_tendon if body.layout == "tendons" else cpg.compute
+    for _ in range(20):
+        body.step(step(body.control_dt))
+    twins = [copy.deepcopy((body, cpg)), pickle.loads(pickle.dumps((body, cpg)))]
+    for _ in range(20):
+        command = step(body.control_dt)
+        body.step(command)
+        for twin_body, twin_cpg in twins:
+            twin_step = twin_cpg.compute_tendon if body.layout == "tendons" else twin_cpg.compute
+            np.testing.assert_array_equal(twin_step(body.control_dt), command)
+            twin_body.step(command)
+            np.testing.assert_array_equal(twin_body.data.qpos, body.data.qpos)
+    assert twins[0][0].energy_j == pytest.approx(body.energy_j)
+    twins[0][0].reset()  # the twin is apart: resetting it leaves the original where it is
+    assert body.data.time > 0.3 and twins[0][0].data.time == 0.0
+    twin_cpg = twins[0][1]
+    twin_step = twin_cpg.compute_tendon if body.layout == "tendons" else twin_cpg.compute
+    twin_step(body.control_dt)  # the twin CPG one step ahead: the original does not follow
+    assert not np.array_equal(twin_step(body.control_dt), step(body.control_dt))
+

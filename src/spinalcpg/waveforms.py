@@ -79,6 +79,7 @@ class WaveformTable:
         terms, n = wmap.terms, n_robots
         self.wmap = wmap
         self.dtype = check_dtype(dtype)
+        self._rectified = rectified
         self.elementwise = n >= ELEMENTWISE_MIN_BATCH
         self.values = np.zeros((n_channels(terms), N_LEGS, n), self.dtype)
         self.state = self.values[:2].reshape(2 * N_LEGS, n)
@@ -109,6 +110,11 @@ class WaveformTable:
             targets = self._waves
         # python floats: they keep a float32 table in float32 (numpy scalars would promote it)
         self._rows = [(t, (float(a), float(b))) for t, (a, b) in zip(targets, wmap.rows, strict=True)]
+
+    def __reduce__(self):
+        """Copies and pickles rebuild the views into :attr:`values`; only the values travel."""
+        n = self.values.shape[-1]
+        return _restored_table, (self.wmap, n, self.dtype, self._rectified, self.values.copy())
 
     def step_readout(self, step: np.ndarray) -> np.ndarray:
         """The matrix a step applies to :attr:`state`, from the oscillators' ``(8, 8)`` real step."""
@@ -149,6 +155,12 @@ class WaveformTable:
     def phasors(self) -> np.ndarray:
         """The state as ``(N, 4)`` complex phasors (a copy)."""
         return (self.values[COS].astype(float) + 1j * self.values[SIN]).T
+
+
+def _restored_table(wmap: WaveformMap, n_robots: int, dtype, rectified, values: np.ndarray) -> WaveformTable:
+    table = WaveformTable(wmap, n_robots, dtype, rectified)
+    table.values[...] = values
+    return table
 
 
 class PreparedCommands:

@@ -106,17 +106,30 @@ class MujocoBody:
         self._floor_geoms = frozenset(np.flatnonzero(m.geom_bodyid == 0).tolist())
         self._foot_leg = {int(g): leg for leg, g in enumerate(self._foot_ids)}
         self.mass = float(m.body_subtreemass[self._trunk_id])
-        # views into MjData stay valid across mj_step; made once, they cost nothing per step
-        d = self.data
-        self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
-        self._qpos, self._qvel = d.qpos, d.qvel
-        self._ctrl = self.data.ctrl
-        self._force, self._velocity = self.data.actuator_force, self.data.actuator_velocity
         self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
-        self._power_rows = list(self._power)
+        self._bind_views()
         self._work = np.zeros((self.n_substeps, m.nu))  # sum of the above since reset
         self.reset()
         self.standing_height = float(self.data.xpos[self._trunk_id, 2])
+
+    #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
+    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows")
+
+    def _bind_views(self) -> None:
+        """Views into MjData stay valid across mj_step; made once, they cost nothing per step."""
+        self._power_rows = list(self._power)
+        d = self.data
+        self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
+        self._qpos, self._qvel = d.qpos, d.qvel
+        self._ctrl = d.ctrl
+        self._force, self._velocity = d.actuator_force, d.actuator_velocity
+
+    def __getstate__(self) -> dict:
+        return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
+
+    def __setstate__(self, state: dict) -> None:
+        self.__dict__.update(state)
+        self._bind_views()
 
     # -- the interface ----------------------------------------------------------------
     def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0) -> BodyState:
