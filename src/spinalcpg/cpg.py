@@ -48,6 +48,7 @@ AROUSAL_RANGE = (0.0, 1.0)
 FREQ_SCALE_RANGE = (0.0, 3.0)
 AMP_SCALE_RANGE = (0.0, 2.0)
 STEERING_RANGE = (-1.0, 1.0)
+_INPUT_BOUNDS = (*AROUSAL_RANGE, *FREQ_SCALE_RANGE, *AMP_SCALE_RANGE, *STEERING_RANGE)
 
 
 class BatchedSpinalCPG:
@@ -202,9 +203,10 @@ class BatchedSpinalCPG:
             if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0.0):
                 raise ValueError(f"dt must be a finite number > 0 (s), got {dt!r}")
             dt = float(dt)
+        a0, a1, f0, f1, m0, m1, s0, s1 = _INPUT_BOUNDS
         if not (arousal.__class__ is freq_scale.__class__ is amp_scale.__class__ is steering.__class__ is float
-                and 0.0 <= arousal <= 1.0 and 0.0 <= freq_scale <= 3.0 and 0.0 <= amp_scale <= 2.0
-                and -1.0 <= steering <= 1.0):  # else: the general checks (the fast test is the same ranges)
+                and a0 <= arousal <= a1 and f0 <= freq_scale <= f1 and m0 <= amp_scale <= m1
+                and s0 <= steering <= s1):  # four floats in range (the common case) need nothing more
             arousal = self._input("arousal", arousal, AROUSAL_RANGE)
             freq_scale = self._input("freq_scale", freq_scale, FREQ_SCALE_RANGE)
             amp_scale = self._input("amp_scale", amp_scale, AMP_SCALE_RANGE)
