@@ -32,6 +32,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from spinalcpg.bodies.base import BodyState
+from spinalcpg.checks import check_number
 from spinalcpg.modulation.brake import proximity_brake
 from spinalcpg.modulation.heading import DEFAULT_GAINS, HeadingController, HeadingGains
 from spinalcpg.simulation.rollout import Descending
@@ -65,11 +66,7 @@ class BallBrake:
         bounds = {"stop_distance_m": (0.0, 2.0), "radius_m": (1e-6, 5.0), "floor": (0.0, 1.0),
                   "intercept": (0.0, 1.0), "slope": (0.0, 2.0), "arrive_m": (0.0, 2.0), "resume_m": (0.0, 5.0)}
         for f in fields(self):
-            value = getattr(self, f.name)
-            low, high = bounds[f.name]
-            if (isinstance(value, bool) or not isinstance(value, (int, float, np.floating))
-                    or not (math.isfinite(value) and low <= value <= high)):
-                raise ValueError(f"{f.name} must be a number in [{low:g}, {high:g}], got {value!r}")
+            check_number(f.name, getattr(self, f.name), *bounds[f.name])
         if self.resume_m < self.arrive_m:
             raise ValueError(f"resume_m must be >= arrive_m ({self.arrive_m}), got {self.resume_m!r}")
 

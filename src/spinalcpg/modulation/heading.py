@@ -30,6 +30,7 @@ from dataclasses import dataclass, fields
 import numpy as np
 
 from spinalcpg.bodies.base import BodyState
+from spinalcpg.checks import check_number
 from spinalcpg.conventions import wrap_angle
 from spinalcpg.cpg import AMP_SCALE_RANGE, FREQ_SCALE_RANGE
 from spinalcpg.simulation.rollout import Descending
@@ -68,13 +69,7 @@ class HeadingGains:
             "integral_limit": (0.0, 1.0, False),
         }
         for f in fields(self):
-            value = getattr(self, f.name)
-            low, high, open_low = bounds[f.name]
-            ok = (not isinstance(value, bool) and isinstance(value, (int, float, np.floating))
-                  and math.isfinite(value) and (value > low if open_low else value >= low) and value <= high)
-            if not ok:
-                bracket = "(" if open_low else "["
-                raise ValueError(f"{f.name} must be a number in {bracket}{low:g}, {high:g}], got {value!r}")
+            check_number(f.name, getattr(self, f.name), *bounds[f.name])
 
 
 #: The default gains (a module-level instance, shared: the dataclass is frozen).
