@@ -6,7 +6,7 @@ import pytest
 from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.oscillators import phasors_from_phases
-from spinalcpg.patterns import warp_centred, warp_knots, warp_phase
+from spinalcpg.patterns import warp_centred, warp_knots
 from spinalcpg.waveforms import joint_pattern, tendon_pattern
 
 PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
@@ -50,14 +50,24 @@ def test_stance_swing_powers_and_knee_multipliers():
     np.testing.assert_allclose(out[:, 2], np.where(s > 0, 2.0, 0.25) * 0.2 * s)
 
 
+def warped_phase_of_commands(duty, phases):
+    """psi as the CPG uses it, read back from its commands: hip = sin(psi), knee = sin(psi - pi/2)."""
+    c = SpinalCPGConfig(duty_factor=duty, hip_amplitude=1.0, knee_amplitude=1.0, knee_offset=-np.pi / 2)
+    z = phasors_from_phases(np.repeat(phases[:, None], 4, axis=1))
+    out = joint_pattern(z, c, 1.0, 0.0, 3).reshape(len(phases), 4, 3)[:, 0]
+    return np.arctan2(out[:, 1], -out[:, 2])
+
+
 def test_duty_factor_warp():
     phases = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
-    np.testing.assert_allclose(np.exp(1j * warp_phase(phases, 0.5)), np.exp(1j * phases), atol=1e-12)
-    warped = warp_phase(phases, 0.7)
-    # by hand: the stance starts where sin(phase) is lowest (phase -pi/2) and lasts 0.7 of the cycle
-    u = np.mod(phases + np.pi / 2, 2 * np.pi)
-    by_hand = np.where(u < 2 * np.pi * 0.7, u / 1.4, np.pi + (u - 2 * np.pi * 0.7) / 0.6) - np.pi / 2
-    np.testing.assert_allclose(np.exp(1j * warped), np.exp(1j * by_hand), atol=1e-12)
+    for sample in (slice(None, None, 125), slice(None)):  # 8 robots (dense), then 1000 (elementwise)
+        same = warped_phase_of_commands(0.5, phases[sample])
+        np.testing.assert_allclose(np.exp(1j * same), np.exp(1j * phases[sample]), atol=1e-12)
+        warped = warped_phase_of_commands(0.7, phases[sample])
+        # by hand: the stance starts where sin(phase) is lowest (phase -pi/2) and lasts 0.7 of the cycle
+        u = np.mod(phases[sample] + np.pi / 2, 2 * np.pi)
+        by_hand = np.where(u < 2 * np.pi * 0.7, u / 1.4, np.pi + (u - 2 * np.pi * 0.7) / 0.6) - np.pi / 2
+        np.testing.assert_allclose(np.exp(1j * warped), np.exp(1j * by_hand), atol=1e-12)
     centred = np.linspace(-np.pi, np.pi, 1001)  # the knots small batches interpolate give the same warp
     np.testing.assert_allclose(np.interp(centred, *warp_knots(0.7)), warp_centred(centred, 0.7), atol=1e-12)
     stance = np.mean(np.cos(warped) > 0)  # hip rising: stance

@@ -100,6 +100,8 @@ class BatchedSpinalCPG:
         self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
             self._maps[True] = command_map(self.config, len(TENDON_CHANNELS), True)
+        rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
+        self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
         self.reset()
 
     # -- state ------------------------------------------------------------------------
@@ -114,8 +116,6 @@ class BatchedSpinalCPG:
                 raise ValueError(
                     f"phases must be finite with shape ({self.n_robots}, {N_LEGS}), got {phases!r}"
                 )
-        rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
-        self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
         self.phasors = phasors_from_phases(phases)
         self.steps = 0
         self._transition: tuple[np.ndarray, np.ndarray, float, float] | None = None

@@ -63,7 +63,7 @@ from functools import lru_cache
 import numpy as np
 
 from spinalcpg.config import SpinalCPGConfig
-from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS, TWO_PI
+from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS
 
 _HALF_PI = 0.5 * np.pi
 #: Tendon channels [yaw, lift, extend] are the joint terms [abd, knee, hip].
@@ -108,17 +108,6 @@ def warp_knots(duty_factor: float) -> tuple[np.ndarray, np.ndarray]:
     """``(x, psi)`` knots of :func:`warp_centred` on [-pi, pi]: it is ``np.interp(centred, x, psi)``."""
     edge = np.pi * duty_factor
     return np.array([-np.pi, -edge, edge, np.pi]), np.array([-np.pi, -_HALF_PI, _HALF_PI, np.pi])
-
-
-def warp_phase(phases: np.ndarray, duty_factor: float) -> np.ndarray:
-    """Warp phases (rad) so the stance half (sin rising) lasts ``duty_factor`` of the cycle.
-
-    Returns ``psi`` in [-pi, pi); the stance is ``psi`` in [-pi/2, pi/2], centred on
-    :func:`stance_centre`. With ``duty_factor == 0.5`` this is the phase itself, wrapped.
-    """
-    centre = stance_centre(duty_factor)
-    centred = np.mod(np.asarray(phases, dtype=float) - centre + np.pi, TWO_PI) - np.pi
-    return warp_centred(centred, duty_factor)
 
 
 class WaveformMap:
