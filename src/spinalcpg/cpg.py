@@ -227,7 +227,7 @@ class BatchedSpinalCPG:
         state = table.state
         if per_robot:
             z = (state[:N_LEGS] + 1j * state[N_LEGS:]) * np.exp(1j * turn)
-            state = np.concatenate((z.real, z.imag)).astype(table.dtype)
+            state = np.concatenate((z.real, z.imag)).astype(table.dtype, copy=False)
         np.dot(self._step_readout, state, out=table.readout)
         table.fill()
         self.steps += 1
