@@ -17,8 +17,8 @@ from functools import partial
 
 import numpy as np
 
-from spinalcpg.config import SpinalCPGConfig
-from spinalcpg.cpg import BatchedSpinalCPG, SpinalCPG
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.network import BatchedSpinalCPG, SpinalCPG
 from spinalcpg.presets import default_config
 
 DT = 0.01

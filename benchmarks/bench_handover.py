@@ -21,10 +21,10 @@ import time
 import numpy as np
 from tqdm import tqdm
 
+from spinalcpg.cli.common import write_json
+from spinalcpg.cli.learn import print_final
+from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
 from spinalcpg.presets import maneuvering_variant
-from spinalcpg.tools.actors.learning import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
-from spinalcpg.tools.cli.common import write_json
-from spinalcpg.tools.cli.learn import print_final
 
 #: Figures the issue asks for.
 MAX_FINAL_WEIGHT = 0.45
@@ -34,10 +34,10 @@ MIN_UNEARNED_WEIGHT = 0.85
 
 def actor_speed(steps: int) -> float:
     """Spiking actor act + learn calls per CPU second on recorded Go2 observations."""
-    from spinalcpg.simulation.rollout import run_rollout
-    from spinalcpg.tools.actors.base import ActorObservation
-    from spinalcpg.tools.actors.snn import SpikingActor
-    from spinalcpg.tools.cli.common import build
+    from spinalcpg.actors.base import ActorObservation
+    from spinalcpg.actors.snn import SpikingActor
+    from spinalcpg.cli.common import build
+    from spinalcpg.sim.rollout import run_rollout
 
     body, cpg, _ = build("go2", None, None)
     trace = run_rollout(body, cpg, 2.0, 0, record=True).trace

@@ -1,4 +1,4 @@
-"""Reproduce the figures of the shipped configurations (src/spinalcpg/data/<robot>_<gait>.json).
+"""Reproduce the figures of the shipped configurations (src/spinalcpg/presets/data/<robot>_<gait>.json).
 
 Each shipped config walks (as ``spinalcpg walk`` does: body profile from its
 metadata, perturbed starts, no steering) for ``--seeds`` seeds x ``--seconds``
@@ -18,9 +18,9 @@ import time
 import numpy as np
 from tqdm import tqdm
 
+from spinalcpg.cli.common import build, resolve_config
 from spinalcpg.presets import shipped_presets
-from spinalcpg.simulation.rollout import run_rollout
-from spinalcpg.tools.cli.common import build, resolve_config
+from spinalcpg.sim.rollout import run_rollout
 
 
 def main() -> None:

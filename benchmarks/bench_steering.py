@@ -6,7 +6,7 @@
 
 Steering curve: for each robot and gait, a rollout of ``--seconds`` at each
 fixed steering value; the yaw rate is the slope of the heading after the first
-2 s (:func:`spinalcpg.modulation.heading.steady_turn`), the speed the mean
+2 s (:func:`spinalcpg.brainstem.heading.steady_turn`), the speed the mean
 speed along the heading. Heading hold: the Go2 trotting ``--hold-seconds`` with
 the heading controller; the drift is the heading averaged over the last 7
 strides minus the start heading, and the sideways offset from the start line. Ball
@@ -25,12 +25,13 @@ import numpy as np
 from tqdm import tqdm
 
 from spinalcpg.bodies import make_body
-from spinalcpg.config_io import load_cpg_config
-from spinalcpg.cpg import SpinalCPG
-from spinalcpg.modulation.heading import HeadingController, mean_heading_change, steady_turn
+from spinalcpg.brainstem.heading import HeadingController, mean_heading_change, steady_turn
+from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.io import load_cpg_config
+from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.presets import default_config
-from spinalcpg.simulation.fetch import FETCH_SECONDS, ball_placements, run_fetch
-from spinalcpg.simulation.rollout import Descending, run_rollout
+from spinalcpg.sim.rollout import run_rollout
+from spinalcpg.tasks.fetch import FETCH_SECONDS, ball_placements, run_fetch
 
 STEERINGS = (-1.0, -0.75, -0.5, -0.25, 0.0, 0.25, 0.5, 0.75, 1.0)
 #: Heading drift is averaged over this many whole strides at the end of the hold run.
@@ -105,7 +106,7 @@ def steering_curves(args, overrides) -> dict:
             cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
             rows = []
             for s in tqdm(steerings, desc=f"{robot} {gait}", unit="point", leave=False):
-                result = run_rollout(body, cpg, args.seconds, args.seed, descending=Descending(steering=s),
+                result = run_rollout(body, cpg, args.seconds, args.seed, descending=Drive(steering=s),
                                      perturbation=0.5, record=True)
                 rate, speed = steady_turn(result.trace)
                 rows.append((s, rate, speed, result.falls))

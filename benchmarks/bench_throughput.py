@@ -23,9 +23,9 @@ import mujoco
 import numpy as np
 
 from spinalcpg.bodies import ROBOTS, make_body
-from spinalcpg.cpg import SpinalCPG
+from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.presets import default_config
-from spinalcpg.simulation.rollout import run_rollout
+from spinalcpg.sim.rollout import run_rollout
 
 
 def closed_loop(body, cpg, n_control):

@@ -3,13 +3,13 @@
 import numpy as np
 import pytest
 
-from spinalcpg.modulation.competence import CompetenceEstimator, RateLimitedGate
-from spinalcpg.modulation.heading import HeadingController
-from spinalcpg.simulation.rollout import run_rollout
-from spinalcpg.tools.actors import CPGCopyActor, RandomActor, SpikingActor, SpikingActorConfig, ZeroActor
-from spinalcpg.tools.actors.base import ActorObservation, observation_size
-from spinalcpg.tools.actors.gated import ActorGate, GatedMotor, check_command
-from spinalcpg.tools.cli.common import build
+from spinalcpg.actors import CPGCopyActor, RandomActor, SpikingActor, SpikingActorConfig, ZeroActor
+from spinalcpg.actors.base import ActorObservation, observation_size
+from spinalcpg.brainstem.heading import HeadingController
+from spinalcpg.cli.common import build
+from spinalcpg.gating.actor_gate import ActorGate, GatedMotor, check_command
+from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate
+from spinalcpg.sim.rollout import run_rollout
 
 #: Go2 trot speed is about 1.6 m/s; the tools ask for 80 % of it.
 TARGET_SPEED = 1.3

@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("mujoco_menagerie")
 
-from spinalcpg.tools.cli import main  # noqa: E402
+from spinalcpg.cli import main  # noqa: E402
 
 WALK_KEYS = {
     "mean_forward_speed_mps", "distance_m", "falls", "lateral_drift_m", "heading_change_deg",

@@ -5,8 +5,8 @@ import math
 import numpy as np
 import pytest
 
-from spinalcpg.modulation import CompetenceGate
-from spinalcpg.modulation.competence import CompetenceEstimator, RateLimitedGate, upright_score, walking_reward
+from spinalcpg.gating import CompetenceGate
+from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, upright_score, walking_reward
 
 DT = 0.01
 TARGET = 1.0

@@ -3,7 +3,7 @@ import math
 
 import pytest
 
-from spinalcpg.config import SpinalCPGConfig, parameter_table
+from spinalcpg.cpg.config import SpinalCPGConfig, parameter_table
 
 
 def test_defaults_are_the_specs():

@@ -5,10 +5,10 @@ from pathlib import Path
 
 import pytest
 
-from spinalcpg.config import SpinalCPGConfig
-from spinalcpg.config_io import load_cpg_config, save_cpg_config
-from spinalcpg.cpg import SpinalCPG
-from spinalcpg.gaits import gait_name
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import gait_name
+from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
+from spinalcpg.cpg.network import SpinalCPG
 
 REFERENCE_GO2 = Path(__file__).parent / "data" / "reference_go2_cpg_config.json"
 

@@ -6,12 +6,12 @@ import pytest
 from hypothesis import given, settings
 from hypothesis import strategies as st
 
-from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import TWO_PI
-from spinalcpg.cpg import BatchedSpinalCPG, SpinalCPG
-from spinalcpg.gaits import GAITS
-from spinalcpg.oscillators import phase_error
-from spinalcpg.waveforms import ELEMENTWISE_MIN_BATCH
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.cpg.network import BatchedSpinalCPG, SpinalCPG
+from spinalcpg.cpg.oscillators import phase_error
+from spinalcpg.cpg.waveforms import ELEMENTWISE_MIN_BATCH
 
 
 def test_first_step_by_hand():

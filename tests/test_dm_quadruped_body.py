@@ -17,10 +17,10 @@ from spinalcpg.bodies.dm_quadruped import (  # noqa: E402
     DmQuadrupedProfile,
     dm_quadruped_xml,
 )
-from spinalcpg.config import SpinalCPGConfig  # noqa: E402
 from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, LEGS, TENDON_CHANNELS  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
+from spinalcpg.cpg.config import SpinalCPGConfig  # noqa: E402
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 try:
     dm_quadruped_xml()

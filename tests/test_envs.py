@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import spinalcpg.tools.envs  # noqa: F401  (registers the ids)
-from spinalcpg.tools.actors.base import observation_size
-from spinalcpg.tools.envs import ENV_IDS
+import spinalcpg.envs  # noqa: F401  (registers the ids)
+from spinalcpg.actors.base import observation_size
+from spinalcpg.envs import ENV_IDS
 
 #: Skip the CPG-only speed measurement at construction (about 0.8 x the Go2 trot).
 TARGET_SPEED = 1.3

@@ -10,11 +10,10 @@ import pytest
 pytest.importorskip("mujoco_menagerie")
 pytest.importorskip("cma")
 
-from spinalcpg.config import SpinalCPGConfig  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.presets import default_config  # noqa: E402
-from spinalcpg.tools.cli import main  # noqa: E402
-from spinalcpg.tools.evolution import (  # noqa: E402
+from spinalcpg.cli import main  # noqa: E402
+from spinalcpg.cpg.config import SpinalCPGConfig  # noqa: E402
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
+from spinalcpg.evolution import (  # noqa: E402
     Budget,
     EvolutionSettings,
     FitnessWeights,
@@ -22,8 +21,9 @@ from spinalcpg.tools.evolution import (  # noqa: E402
     make_backend,
     make_genome,
 )
-from spinalcpg.tools.evolution.backends import SerialBackend  # noqa: E402
-from spinalcpg.tools.evolution.search import generation_seeds  # noqa: E402
+from spinalcpg.evolution.backends import SerialBackend  # noqa: E402
+from spinalcpg.evolution.search import generation_seeds  # noqa: E402
+from spinalcpg.presets import default_config  # noqa: E402
 
 GO2_PROFILE = {"kp": [150.0] * 3, "kd": [2.5] * 3, "control_dt": 0.01, "joint_scale": [0.3, 0.6, 0.6]}
 TINY = dict(seconds=1.0, seeds=1, popsize=4)

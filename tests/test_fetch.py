@@ -15,16 +15,16 @@ from spinalcpg.bodies.base import (
     BodyState,  # noqa: E402
     parse_ball_xy,  # noqa: E402
 )
-from spinalcpg.modulation.ball_chaser import BallBrake, BallChaser  # noqa: E402
+from spinalcpg.brainstem.ball_chaser import BallBrake, BallChaser  # noqa: E402
+from spinalcpg.cli import main  # noqa: E402
 from spinalcpg.presets import default_config, maneuvering_variant  # noqa: E402
-from spinalcpg.simulation.fetch import ball_placements, run_fetch  # noqa: E402
-from spinalcpg.simulation.scenes import (  # noqa: E402
+from spinalcpg.scenes.ball import (  # noqa: E402
     BALL_BODY,
     BALL_MASS_KG,
     BALL_RADIUS_M,
     make_ball_scene,
 )
-from spinalcpg.tools.cli import main  # noqa: E402
+from spinalcpg.tasks.fetch import ball_placements, run_fetch  # noqa: E402
 
 
 def test_go2_ball_scene_puts_the_ball_back_at_every_reset():

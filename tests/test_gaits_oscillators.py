@@ -1,11 +1,11 @@
 import numpy as np
 import pytest
 
-from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import TWO_PI
-from spinalcpg.cpg import BatchedSpinalCPG
-from spinalcpg.gaits import GAITS, gait_name, gait_offsets
-from spinalcpg.oscillators import (
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import GAITS, gait_name, gait_offsets
+from spinalcpg.cpg.network import BatchedSpinalCPG
+from spinalcpg.cpg.oscillators import (
     advance_phasors,
     coupling_term,
     offset_phasors,

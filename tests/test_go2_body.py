@@ -14,7 +14,7 @@ pytest.importorskip("mujoco_menagerie")
 from spinalcpg.bodies.go2 import Go2Body, Go2Profile  # noqa: E402
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS, command_index  # noqa: E402
 from spinalcpg.presets import make_walker  # noqa: E402
-from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 TUNED_PROFILE = Go2Profile()  # the defaults: kp 150, kd 2.5, 100 Hz, scales 0.3/0.6/0.6
 

@@ -2,8 +2,8 @@ import numpy as np
 import pytest
 
 from spinalcpg.bodies.base import BodyState
-from spinalcpg.simulation.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z, is_fallen
-from spinalcpg.simulation.metrics import GRAVITY_MPS2, SegmentTracker
+from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z, is_fallen
+from spinalcpg.sim.metrics import GRAVITY_MPS2, SegmentTracker
 
 
 def _state(height=0.27, up_z=1.0):

@@ -3,7 +3,8 @@ import math
 import numpy as np
 import pytest
 
-from spinalcpg.modulation import CompetenceGate, proximity_brake
+from spinalcpg.brainstem import proximity_brake
+from spinalcpg.gating import CompetenceGate
 
 
 def test_gate_gives_the_specs_figure():

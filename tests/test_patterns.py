@@ -3,11 +3,11 @@ import math
 import numpy as np
 import pytest
 
-from spinalcpg.config import SpinalCPGConfig
 from spinalcpg.conventions import LEG_SIDE
-from spinalcpg.oscillators import phasors_from_phases
-from spinalcpg.patterns import warp_centred, warp_knots
-from spinalcpg.waveforms import joint_pattern, tendon_pattern
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.oscillators import phasors_from_phases
+from spinalcpg.cpg.patterns import warp_centred, warp_knots
+from spinalcpg.cpg.waveforms import joint_pattern, tendon_pattern
 
 PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
 

@@ -3,8 +3,8 @@ import pytest
 pytest.importorskip("mujoco_menagerie")
 
 from spinalcpg.bodies import make_body  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.gaits import GAITS, gait_name  # noqa: E402
+from spinalcpg.cpg.gaits import GAITS, gait_name  # noqa: E402
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
 from spinalcpg.presets import (  # noqa: E402
     MANEUVERING_VARIANT,
     default_config,
@@ -12,7 +12,7 @@ from spinalcpg.presets import (  # noqa: E402
     preset_path,
     shipped_presets,
 )
-from spinalcpg.simulation.rollout import run_rollout  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 
 def test_every_robot_ships_a_trot_with_provenance_and_its_body_profile():

@@ -7,9 +7,10 @@ import pytest
 pytest.importorskip("mujoco_menagerie")
 
 from spinalcpg.bodies import make_body  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
+from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
 from spinalcpg.presets import default_config, make_walker  # noqa: E402
-from spinalcpg.simulation.rollout import Descending, run_rollout  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -58,7 +59,7 @@ def test_trace_and_descending_function(go2):
 
     def descending(state):
         seen.append(state.time)
-        return Descending(steering=0.3, amp_scale=0.8)
+        return Drive(steering=0.3, amp_scale=0.8)
 
     result = run_rollout(go2, cpg, 0.5, descending=descending, record=True)
     tr = result.trace

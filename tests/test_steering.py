@@ -9,15 +9,16 @@ pytest.importorskip("mujoco_menagerie")
 
 from spinalcpg.bodies import make_body  # noqa: E402
 from spinalcpg.bodies.base import BodyState  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.modulation.heading import (  # noqa: E402
+from spinalcpg.brainstem.heading import (  # noqa: E402
     HeadingController,
     HeadingGains,
     mean_heading_change,
     steady_turn,
 )
+from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
-from spinalcpg.simulation.rollout import Descending, run_rollout  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 #: Stride period of the shipped Go2 trot (s); heading is averaged over whole strides.
 GO2_STRIDE_S = 1.0 / default_config("go2", "trot")[0].frequency
@@ -43,7 +44,7 @@ def _body_and_config(robot, go2, go2_trot):
 
 def _turn(body, config, steering, seconds=4.0, seed=0):
     cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
-    result = run_rollout(body, cpg, seconds, seed, descending=Descending(steering=steering),
+    result = run_rollout(body, cpg, seconds, seed, descending=Drive(steering=steering),
                          perturbation=0.5, record=True)
     assert result.falls == 0
     return steady_turn(result.trace, settle_s=1.5)

@@ -19,11 +19,12 @@ pytest.importorskip("matplotlib")
 imageio = pytest.importorskip("imageio.v3")
 
 from spinalcpg.bodies.go2 import Go2Body  # noqa: E402
-from spinalcpg.cpg import SpinalCPG  # noqa: E402
-from spinalcpg.gaits import GAITS  # noqa: E402
+from spinalcpg.cli import main  # noqa: E402
+from spinalcpg.cpg.drive import Drive  # noqa: E402
+from spinalcpg.cpg.gaits import GAITS  # noqa: E402
+from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
-from spinalcpg.simulation.rollout import Descending, run_rollout  # noqa: E402
-from spinalcpg.tools.cli import main  # noqa: E402
+from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 from spinalcpg.viz import video as video_module  # noqa: E402
 from spinalcpg.viz.gait_diagram import stance_intervals  # noqa: E402
 from spinalcpg.viz.plots import PANEL_TITLES, plot_rollout  # noqa: E402
@@ -85,7 +86,7 @@ def test_plot_rollout_shows_the_gate_weight_when_there_is_a_gate(body):
             return self.cpg_weight * cpg_command
 
     result = run_rollout(body, trot_cpg(), 0.3, seed=0, motor=HalfGate(), record=True,
-                         descending=Descending(steering=0.3))
+                         descending=Drive(steering=0.3))
     fig = plot_rollout(result, None)
     gate_ax = next(ax for ax in fig.axes if ax.get_title() == PANEL_TITLES["gate"])
     weights = [line for line in gate_ax.get_lines() if "CPG weight" in line.get_label()]

@@ -1,10 +1,11 @@
 """spinalcpg: a spinal central pattern generator that gives simulated quadrupeds an innate gait."""
 
-from spinalcpg.config import SpinalCPGConfig
-from spinalcpg.config_io import load_cpg_config, save_cpg_config
-from spinalcpg.cpg import BatchedSpinalCPG, SpinalCPG
-from spinalcpg.gaits import GAITS, gait_offsets
-from spinalcpg.modulation import CompetenceGate, proximity_brake
+from spinalcpg.brainstem import proximity_brake
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import GAITS, gait_offsets
+from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
+from spinalcpg.cpg.network import BatchedSpinalCPG, SpinalCPG
+from spinalcpg.gating import CompetenceGate
 
 __version__ = "0.1.0"
 

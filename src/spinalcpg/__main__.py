@@ -2,6 +2,6 @@
 
 import sys
 
-from spinalcpg.tools.cli import main
+from spinalcpg.cli import main
 
 sys.exit(main())

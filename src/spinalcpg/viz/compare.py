@@ -13,7 +13,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from spinalcpg.conventions import LEGS
-from spinalcpg.simulation.metrics import RolloutResult
+from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.viz.gait_diagram import draw_gait_diagram
 from spinalcpg.viz.plots import DPI, LEG_COLORS
 

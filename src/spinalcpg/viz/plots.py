@@ -1,6 +1,6 @@
 """A one-page picture of a rollout: gait diagram, CPG phases and commands, speed, heading, path, gate.
 
-:func:`plot_rollout` draws the :class:`~spinalcpg.simulation.rollout.Trace` of a
+:func:`plot_rollout` draws the :class:`~spinalcpg.sim.rollout.Trace` of a
 rollout run with ``record=True``. The left column zooms on the last
 ``window_s`` seconds (the steady gait): the gait diagram, the CPG phases and the
 CPG's commands. The right column covers the whole run: forward speed, heading,
@@ -19,7 +19,7 @@ import numpy as np
 from matplotlib.figure import Figure
 
 from spinalcpg.conventions import LEGS, TENDON_CHANNELS, joint_names
-from spinalcpg.simulation.metrics import RolloutResult
+from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.viz.gait_diagram import draw_gait_diagram
 
 #: Default length of the zoomed window of the left column (s).
@@ -47,7 +47,7 @@ PANEL_TITLES: dict[str, str] = {
     "speed": "Forward speed",
     "heading": "Heading",
     "path": "Trunk path (top view)",
-    "modulation": "Descending modulation",
+    "modulation": "Drive modulation",
     "gate": "Gate weight and descending modulation",
 }
 

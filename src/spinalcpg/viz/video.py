@@ -1,6 +1,6 @@
 """Offscreen video of a rollout, with a camera that follows the robot.
 
-A :class:`VideoRecorder` is fed by :func:`spinalcpg.simulation.rollout.run_rollout`
+A :class:`VideoRecorder` is fed by :func:`spinalcpg.sim.rollout.run_rollout`
 through its ``on_step`` hook: after every control step it is called with the
 body, keeps its own clock of simulated time (control steps x ``control_dt``, so
 resets after a fall do not disturb it) and renders a frame whenever a frame

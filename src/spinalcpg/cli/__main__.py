@@ -1,0 +1,7 @@
+"""``python -m spinalcpg.cli``: the same as the ``spinalcpg`` command."""
+
+import sys
+
+from spinalcpg.cli import main
+
+sys.exit(main())

@@ -1,0 +1,141 @@
+"""Options and output shared by the CLI commands."""
+
+from __future__ import annotations
+
+import argparse
+import dataclasses
+import math
+
+import numpy as np
+
+from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import GAITS, gait_offsets
+from spinalcpg.cpg.io import load_cpg_config, write_json_atomic
+from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.presets import default_config, maneuvering_variant
+from spinalcpg.sim.metrics import RolloutResult
+
+
+def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
+    """--robot, --gait, --config, --seconds, --seed, --perturbation, --json."""
+    parser.add_argument("--robot", default="go2", help=f"one of {', '.join(ROBOTS)} (default go2)")
+    parser.add_argument(
+        "--gait", default=None,
+        help=f"one of {', '.join(GAITS)} (default: the config's; trot for shipped configs)",
+    )
+    parser.add_argument("--config", default=None, metavar="FILE",
+                        help="cpg_config.json to use instead of the shipped one for the robot and gait")
+    parser.add_argument("--variant", default=None, metavar="NAME",
+                        help="a shipped variant of the robot's config, e.g. 'handtuned' (default: the evolved one)")
+    parser.add_argument("--seconds", type=float, default=seconds, help=f"simulated time (s, default {seconds:g})")
+    parser.add_argument("--seed", type=int, default=0, help="seed of the start perturbation (default 0)")
+    parser.add_argument("--perturbation", type=float, default=0.5,
+                        help="start perturbation scale 0..1 (default 0.5; see MujocoBody.reset)")
+    parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
+
+
+def resolve_config(robot: str, gait: str | None, config_path: str | None,
+                   variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
+    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
+    if config_path is not None:
+        config, meta = load_cpg_config(config_path)
+        source = config_path
+        if gait is not None:
+            config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
+            source += f" with {gait} offsets"
+        return config, meta, source
+    config, meta = default_config(robot, gait or "trot", variant)
+    origin = meta.get("provenance", {}).get("method", "shipped")
+    name = f"{robot} {gait or 'trot'}" + (f" {variant}" if variant else "")
+    source = f"shipped {name} ({origin})"
+    if "derived_from" in meta:
+        source = f"shipped {meta['derived_from']} with {gait} offsets"
+    return config, meta, source
+
+
+def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
+    """A CPG of the body's layout (4 x 3 commands: joints, or tendon channels)."""
+    return SpinalCPG(body.n_commands, body.joints_per_leg, config)
+
+
+def maneuvering_variant_for(args) -> str | None:
+    """``--variant``, or, without ``--variant`` and ``--config``, the robot's maneuvering variant
+    (:func:`spinalcpg.presets.maneuvering_variant`): what ``fetch`` and ``learn`` run by default."""
+    if args.variant is not None or args.config is not None:
+        return args.variant
+    return maneuvering_variant(args.robot, args.gait or "trot")
+
+
+def build(robot: str, gait: str | None, config_path: str | None, variant: str | None = None, **body_kwargs):
+    """(body, cpg, config source) for the options.
+
+    A config whose metadata carries a ``body_profile`` (shipped configs do) sets
+    the body's profile too.
+    """
+    config, meta, source = resolve_config(robot, gait, config_path, variant)
+    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    return body, make_cpg(body, config), source
+
+
+#: (key in RolloutResult.to_dict(), key in the JSON output, label, format)
+SUMMARY_ROWS = [
+    ("duration_s", "duration_s", "simulated time", "{:.1f} s"),
+    ("mean_forward_speed_mps", "mean_forward_speed_mps", "mean forward speed", "{:.3f} m/s"),
+    ("distance_m", "distance_m", "net forward distance", "{:.2f} m"),
+    ("max_distance_m", "max_distance_m", "largest distance from start", "{:.2f} m"),
+    ("path_length_m", "path_length_m", "path length", "{:.2f} m"),
+    ("lateral_drift_m", "lateral_drift_m", "lateral drift", "{:.3f} m"),
+    ("heading_change_deg", "heading_change_deg", "heading change", "{:+.2f} deg"),
+    ("falls", "falls", "falls", "{:d}"),
+    ("time_to_first_fall_s", "time_to_first_fall_s", "time to first fall", "{:.2f} s"),
+    ("cost_of_transport", "cost_of_transport", "mechanical cost of transport", "{:.3f}"),
+    ("steps_per_second", "steps_per_second", "physics steps per second", "{:,.0f}"),
+]
+
+
+def result_json(result: RolloutResult, **extra) -> dict:
+    """The JSON document of a rollout: metrics with units in their keys, plus ``extra``."""
+    doc = result.to_dict()
+    doc["lateral_drift_percent"] = 100.0 * result.lateral_drift_m / max(abs(result.distance_m), 1e-9)
+    doc.update(extra)
+    return doc
+
+
+def print_summary(title: str, results: list[RolloutResult]) -> None:
+    """A table of the metrics; mean +- sd over seeds when there are several."""
+    print(title)
+    width = max(len(label) for _, _, label, _ in SUMMARY_ROWS) + 2
+    for key, _, label, fmt in SUMMARY_ROWS:
+        values = [r.to_dict()[key] for r in results]
+        if all(v is None for v in values):
+            text = "none"
+        elif len(values) == 1:
+            text = fmt.format(values[0])
+        else:
+            nums = np.array([np.nan if v is None else v for v in values], dtype=float)
+            if key == "falls":
+                text = f"{int(nums.sum())} in {len(values)} runs"
+            else:
+                text = f"{fmt.format(float(np.nanmean(nums)))} +- {np.nanstd(nums):.3g}"
+        print(f"  {label:<{width}}{text}")
+    duty = results[0].duty_factor if len(results) == 1 else {
+        leg: float(np.mean([r.duty_factor[leg] for r in results])) for leg in results[0].duty_factor
+    }
+    print(f"  {'duty factor':<{width}}" + "  ".join(f"{leg} {d:.2f}" for leg, d in duty.items()))
+
+
+def write_json(path: str, doc: dict) -> None:
+    write_json_atomic(path, _jsonable(doc))
+
+
+def _jsonable(value):
+    if isinstance(value, dict):
+        return {k: _jsonable(v) for k, v in value.items()}
+    if isinstance(value, (list, tuple)):
+        return [_jsonable(v) for v in value]
+    if isinstance(value, (np.floating, float)):
+        return None if not math.isfinite(float(value)) else float(value)
+    if isinstance(value, np.integer):
+        return int(value)
+    return value

@@ -1,0 +1,337 @@
+"""The spinal CPG: coupled leg oscillators plus pattern formation, batched.
+
+:class:`BatchedSpinalCPG` steps N robots at once with one numpy call per
+operation (no Python loop over robots or legs; how a step is evaluated:
+:mod:`spinalcpg.cpg.waveforms`); :class:`SpinalCPG` is the specification's
+single-robot API, a thin wrapper over a batch of one.
+
+Inputs of ``compute`` / ``compute_tendon`` (scalars, or shape ``(N,)`` for a batch):
+
+=========== ============ ======= ==================================================
+argument    clipped to   default meaning
+=========== ============ ======= ==================================================
+dt          (must be >0) --      step (s); the body's control period
+arousal     [0, 1]       0.5     amplitude x (0.7 + 0.6 arousal): 0.7 .. 1.3
+freq_scale  [0, 3]       1.0     frequency multiplier (1.0 walk, 1.4 trot)
+amp_scale   [0, 2]       1.0     amplitude multiplier (1.0 normal, 0.1 brake floor)
+steering    [-1, 1]      0.0     + turns right (clockwise seen from above)
+=========== ============ ======= ==================================================
+
+NaN or inf in any argument, or ``dt <= 0``, raises ``ValueError`` naming it;
+out-of-range values are clipped as above. Commands are finite and in [-1, 1].
+"""
+
+from __future__ import annotations
+
+import cmath
+import math
+from collections.abc import Sequence
+from os import PathLike
+
+import numpy as np
+
+from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import gait_offsets
+from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
+from spinalcpg.cpg.oscillators import (
+    offset_phasors,
+    phases_from_phasors,
+    phasors_from_phases,
+    real_step_matrix,
+    step_matrix,
+)
+from spinalcpg.cpg.patterns import command_map, waveform_map
+from spinalcpg.cpg.waveforms import PreparedCommands, WaveformTable, check_dtype, commands
+
+AROUSAL_RANGE = (0.0, 1.0)
+FREQ_SCALE_RANGE = (0.0, 3.0)
+AMP_SCALE_RANGE = (0.0, 2.0)
+STEERING_RANGE = (-1.0, 1.0)
+_INPUT_BOUNDS = (*AROUSAL_RANGE, *FREQ_SCALE_RANGE, *AMP_SCALE_RANGE, *STEERING_RANGE)
+
+
+class BatchedSpinalCPG:
+    """The CPG of ``n_robots`` robots stepped together.
+
+    Args:
+        n_robots: batch size N (>= 1).
+        n_actuators: commands per robot: ``4 x joints_per_leg`` (12 for the Go2,
+            16 for four-joint legs; 12 for ``compute_tendon``).
+        joints_per_leg: 3 ([abd, hip, knee]) or 4 ([abd, hip, knee, ankle]).
+        config: parameters; ``SpinalCPGConfig()`` (the spec's defaults) if None.
+        dtype: precision of the state and the commands, ``np.float64`` (default) or
+            ``np.float32`` (for large batches: about twice as fast; phases stay unit
+            phasors, commands agree with float64 to about 1e-5).
+
+    State (all public, nothing hidden): ``phasors`` ``(N, 4)`` unit complex
+    ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
+    compute calls since reset (the batch steps together), ``offsets`` ``(4,)`` the gait the
+    coupling pulls toward (cycles), and a gait transition in progress, if any.
+    The phasors live in the first two channels of the waveform table
+    (:mod:`spinalcpg.cpg.waveforms`); the rest of the table and the cached step and
+    command matrices are derived from them and from the inputs.
+    """
+
+    def __init__(
+        self,
+        n_robots: int,
+        n_actuators: int,
+        joints_per_leg: int = 4,
+        config: SpinalCPGConfig | None = None,
+        dtype=np.float64,
+    ) -> None:
+        if isinstance(n_robots, bool) or not isinstance(n_robots, (int, np.integer)) or n_robots < 1:
+            raise ValueError(f"n_robots must be a positive integer, got {n_robots!r}")
+        joint_names(joints_per_leg)  # validates 3 or 4
+        if n_actuators != N_LEGS * joints_per_leg:
+            raise ValueError(
+                f"n_actuators must be {N_LEGS} x joints_per_leg = {N_LEGS * joints_per_leg}, "
+                f"got {n_actuators!r}"
+            )
+        if config is not None and not isinstance(config, SpinalCPGConfig):
+            raise ValueError(f"config must be a SpinalCPGConfig, got {type(config).__name__}")
+        self.n_robots = int(n_robots)
+        self.n_actuators = int(n_actuators)
+        self.joints_per_leg = int(joints_per_leg)
+        self.config = config or SpinalCPGConfig()
+        self.dtype = check_dtype(dtype)
+        self._waves = waveform_map(self.config, self.joints_per_leg - 1)
+        self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
+        if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
+            self._maps[True] = command_map(self.config, len(TENDON_CHANNELS), True)
+        rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
+        self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
+        self.reset()
+
+    # -- state ------------------------------------------------------------------------
+    def reset(self, phases: np.ndarray | None = None) -> None:
+        """Back to step 0, in the configured gait (or at the given ``(N, 4)`` phases, rad)."""
+        self._set_offsets(np.array(self.config.phase_offsets, dtype=float))
+        if phases is None:
+            phases = np.tile(TWO_PI * self.offsets, (self.n_robots, 1))
+        else:
+            phases = np.asarray(phases, dtype=float)
+            if phases.shape != (self.n_robots, N_LEGS) or not np.all(np.isfinite(phases)):
+                raise ValueError(
+                    f"phases must be finite with shape ({self.n_robots}, {N_LEGS}), got {phases!r}"
+                )
+        self.phasors = phasors_from_phases(phases)
+        self.steps = 0
+        self._transition: tuple[np.ndarray, np.ndarray, float, float] | None = None
+        self._command_key: tuple | None = None
+
+    @property
+    def phasors(self) -> np.ndarray:
+        """Leg phasors ``exp(i phase)``, shape ``(N, 4)`` (a copy; assign to set them)."""
+        return self._table.phasors()
+
+    @phasors.setter
+    def phasors(self, z: np.ndarray) -> None:
+        z = np.asarray(z, dtype=complex)
+        if z.shape != (self.n_robots, N_LEGS) or not np.all(np.isfinite(z)) or np.any(z == 0):
+            raise ValueError(f"phasors must be finite, non-zero, shape ({self.n_robots}, {N_LEGS}), got {z!r}")
+        self._table.set_phasors(z / np.abs(z))
+
+    @property
+    def phases(self) -> np.ndarray:
+        """Leg phases (rad, [0, 2 pi)), shape ``(N, 4)``."""
+        return phases_from_phasors(self.phasors)
+
+    def _set_offsets(self, offsets: np.ndarray) -> None:
+        self.offsets = offsets
+        self._unshift = offset_phasors(offsets)
+        self._step_key: tuple[float, float] | None = None
+
+    def set_gait(self, gait: str | Sequence[float], transition_s: float = 1.0) -> None:
+        """Move to another gait over ``transition_s`` seconds without a jump in any command.
+
+        The target offsets move from the current gait to the new one along the
+        shortest way round the circle, on a smooth (raised-cosine) schedule; the
+        phases are carried along with them and the coupling keeps them locked.
+
+        Args:
+            gait: a gait name (:data:`spinalcpg.cpg.gaits.GAITS`) or four offsets (cycles).
+            transition_s: duration (s), >= 0; 0 switches at the next step.
+        """
+        target = gait_offsets(gait)
+        if not (math.isfinite(transition_s) and transition_s >= 0.0):
+            raise ValueError(f"transition_s must be a finite number >= 0, got {transition_s!r}")
+        delta = target - self.offsets
+        delta -= delta[0]  # only relative phases matter: leave FL where it is
+        delta = np.mod(delta + 0.5, 1.0) - 0.5
+        self._transition = (self.offsets.copy(), delta, 0.0, float(transition_s))
+
+    # -- stepping ---------------------------------------------------------------------
+    def compute(
+        self,
+        dt: float,
+        arousal=0.5,
+        freq_scale=1.0,
+        amp_scale=1.0,
+        steering=0.0,
+    ) -> np.ndarray:
+        """One step of per-joint commands, shape ``(N, n_actuators)``, leg-major:
+        ``[FL abd, FL hip, FL knee(, FL ankle), FR ..., RL ..., RR ...]``."""
+        return self._step(dt, arousal, freq_scale, amp_scale, steering, False)
+
+    def compute_tendon(
+        self,
+        dt: float,
+        arousal=0.5,
+        freq_scale=1.0,
+        amp_scale=1.0,
+        steering=0.0,
+    ) -> np.ndarray:
+        """One step of per-leg ``[yaw, lift, extend]`` commands, shape ``(N, 12)``."""
+        if self.n_actuators != N_LEGS * len(TENDON_CHANNELS):
+            raise ValueError(
+                f"compute_tendon needs n_actuators == {N_LEGS * len(TENDON_CHANNELS)}, "
+                f"got {self.n_actuators}"
+            )
+        return self._step(dt, arousal, freq_scale, amp_scale, steering, True)
+
+    def get_cpg_weight(self) -> float:
+        """The spec's weight schedule: start -> end linearly over cpg_weight_fade_steps."""
+        c = self.config
+        fade = min(1.0, self.steps / max(c.cpg_weight_fade_steps, 1))
+        return c.cpg_weight_start + (c.cpg_weight_end - c.cpg_weight_start) * fade
+
+    def _step(self, dt, arousal, freq_scale, amp_scale, steering, tendons: bool) -> np.ndarray:
+        """Validate and clip the inputs, advance the oscillators and steps, return the commands."""
+        if not (dt.__class__ is float and 0.0 < dt < math.inf):
+            if not (isinstance(dt, (int, float, np.floating)) and math.isfinite(dt) and dt > 0.0):
+                raise ValueError(f"dt must be a finite number > 0 (s), got {dt!r}")
+            dt = float(dt)
+        a0, a1, f0, f1, m0, m1, s0, s1 = _INPUT_BOUNDS
+        if not (arousal.__class__ is freq_scale.__class__ is amp_scale.__class__ is steering.__class__ is float
+                and a0 <= arousal <= a1 and f0 <= freq_scale <= f1 and m0 <= amp_scale <= m1
+                and s0 <= steering <= s1):  # four floats in range (the common case) need nothing more
+            arousal = self._input("arousal", arousal, AROUSAL_RANGE)
+            freq_scale = self._input("freq_scale", freq_scale, FREQ_SCALE_RANGE)
+            amp_scale = self._input("amp_scale", amp_scale, AMP_SCALE_RANGE)
+            steering = self._input("steering", steering, STEERING_RANGE)
+        c = self.config
+        if self._transition is not None:
+            self._step_transition(dt)
+        turn = TWO_PI * c.frequency * dt * freq_scale
+        per_robot = turn.__class__ is not float
+        key = (1.0 if per_robot else turn, c.coupling_strength * dt)
+        if key != self._step_key:
+            # the oscillator step and the waveform read-out in one (Q x 4, 8) matrix
+            rotation = 1.0 if per_robot else cmath.exp(1j * turn)
+            matrix = real_step_matrix(step_matrix(rotation, self._unshift, key[1]))
+            self._step_readout = self._table.step_readout(matrix)
+            self._step_key = key
+        table = self._table
+        state = table.state
+        if per_robot:
+            z = (state[:N_LEGS] + 1j * state[N_LEGS:]) * np.exp(1j * turn)
+            state = np.concatenate((z.real, z.imag)).astype(table.dtype, copy=False)
+        np.dot(self._step_readout, state, out=table.readout)
+        table.fill()
+        self.steps += 1
+        amplitude = c.amplitude(self.steps) * (0.7 + 0.6 * arousal) * amp_scale
+        cmap = self._maps[tendons]
+        if amplitude.__class__ is float and steering.__class__ is float:
+            key = (amplitude, steering, tendons)
+            if key != self._command_key:
+                self._prepared = PreparedCommands(cmap, amplitude, steering, table)
+                self._command_key = key
+            return commands(table, cmap, amplitude, steering, self._prepared)
+        return commands(table, cmap, amplitude, steering)
+
+    def _step_transition(self, dt: float) -> None:
+        start, delta, elapsed, duration = self._transition
+        elapsed = min(elapsed + dt, duration)
+        progress = 1.0 if duration == 0.0 else 0.5 - 0.5 * math.cos(math.pi * elapsed / duration)
+        new_offsets = np.mod(start + delta * progress, 1.0)
+        self.phasors = self.phasors * np.conj(offset_phasors(new_offsets - self.offsets))
+        self._set_offsets(new_offsets)
+        self._transition = None if elapsed >= duration else (start, delta, elapsed, duration)
+
+    def _input(self, name: str, value, bounds: tuple[float, float]):
+        """A scalar or ``(N,)`` input, checked finite and clipped to ``bounds``."""
+        low, high = bounds
+        if value.__class__ is float and low <= value <= high:  # the common case, fast
+            return value
+        if isinstance(value, (int, float)) and not isinstance(value, bool):
+            if not math.isfinite(value):
+                raise ValueError(f"{name} must be finite, got {value!r}")
+            return min(max(float(value), low), high)
+        try:
+            arr = np.asarray(value, dtype=float)
+        except (TypeError, ValueError):
+            raise ValueError(f"{name} must be a number or an array of numbers, got {value!r}") from None
+        if arr.shape not in ((), (self.n_robots,)):
+            raise ValueError(f"{name} must be a scalar or shape ({self.n_robots},), got {arr.shape}")
+        if not np.isfinite(arr).all():
+            raise ValueError(f"{name} must be finite, got {value!r}")
+        if arr.ndim == 0:
+            return min(max(float(arr), low), high)
+        return np.clip(arr, low, high)
+
+
+class SpinalCPG:
+    """The specification's single-robot CPG: ``SpinalCPG(n_actuators, joints_per_leg=4, config=None)``.
+
+    A thin wrapper over a :class:`BatchedSpinalCPG` of one robot; ``compute``
+    and ``compute_tendon`` return ``(n_actuators,)`` arrays and ``get_cpg_weight``
+    a float. See :class:`BatchedSpinalCPG` for arguments and state.
+    """
+
+    def __init__(self, n_actuators: int, joints_per_leg: int = 4, config: SpinalCPGConfig | None = None):
+        self.batch = BatchedSpinalCPG(1, n_actuators, joints_per_leg, config)
+
+    @property
+    def config(self) -> SpinalCPGConfig:
+        return self.batch.config
+
+    @property
+    def n_actuators(self) -> int:
+        return self.batch.n_actuators
+
+    @property
+    def joints_per_leg(self) -> int:
+        return self.batch.joints_per_leg
+
+    @property
+    def phases(self) -> np.ndarray:
+        """Current leg phases (rad, FL, FR, RL, RR), shape (4,)."""
+        return self.batch.phases[0]
+
+    @property
+    def steps(self) -> int:
+        return self.batch.steps
+
+    def reset(self, phases: Sequence[float] | None = None) -> None:
+        self.batch.reset(None if phases is None else np.asarray(phases, dtype=float)[None, :])
+
+    def set_gait(self, gait: str | Sequence[float], transition_s: float = 1.0) -> None:
+        self.batch.set_gait(gait, transition_s)
+
+    def compute(self, dt: float, arousal: float = 0.5, freq_scale: float = 1.0,
+                amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:
+        """One step of per-joint commands in [-1, 1], shape ``(n_actuators,)``."""
+        return self.batch._step(dt, arousal, freq_scale, amp_scale, steering, False)[0]
+
+    def compute_tendon(self, dt: float, arousal: float = 0.5, freq_scale: float = 1.0,
+                       amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:
+        """One step of per-leg ``[yaw, lift, extend]`` commands in [-1, 1], shape ``(12,)``."""
+        return self.batch.compute_tendon(dt, arousal, freq_scale, amp_scale, steering)[0]
+
+    def get_cpg_weight(self) -> float:
+        return self.batch.get_cpg_weight()
+
+    @classmethod
+    def from_evolved(cls, path: str | PathLike, n_actuators: int, jpleg: int = 4) -> SpinalCPG:
+        """A CPG with the parameters of a ``cpg_config.json`` (ours or the reference project's).
+
+        See :func:`spinalcpg.cpg.io.load_cpg_config` for the formats and errors.
+        """
+        config, _ = load_cpg_config(path)
+        return cls(n_actuators, jpleg, config)
+
+    def save(self, path: str | PathLike, metadata: dict | None = None) -> None:
+        """Write this CPG's config atomically (see :func:`spinalcpg.cpg.io.save_cpg_config`)."""
+        save_cpg_config(path, self.config, metadata)

@@ -1,0 +1,255 @@
+"""From oscillator phases to joint commands: the CPG's pattern formation layer.
+
+The linear maps that define the commands, derived once per config (evaluated,
+in place and batched, by :mod:`spinalcpg.cpg.waveforms`). With the default config
+(duty factor 0.5, powers and multipliers 1, no steering) the formulas are
+exactly the specification's, with ``a`` the amplitude pipeline's value:
+
+    hip  = sin(phase)               x hip_amplitude  x a
+    knee = sin(phase + knee_offset) x knee_amplitude x a
+    abd  = sin(phase x 0.5)         x abd_amplitude  x a
+
+**The abduction term and the wrap.** Phases are wrapped to [0, 2 pi), so
+``phase x 0.5`` runs over [0, pi) and ``sin(phase x 0.5)`` is a non-negative
+bump, 0 at the start of each cycle, 1 at mid-cycle, back to 0 at the wrap: a
+once-per-cycle outward push that is continuous (no jump at the wrap) but has a
+kink there. It is not a half-frequency sine: unwrapped phases would give one,
+and a phase that grows for hours would lose precision, which is why the wrap
+is kept and documented rather than removed.
+
+Extensions, each neutral at its default:
+
+* duty factor ``beta``: the phase is warped piecewise-linearly so that the
+  hip-retraction half of the sine (``sin`` rising, the stance with the
+  package's signs) lasts ``beta`` of the period; 0.5 is the identity.
+* ``stance_power`` / ``swing_power`` scale the hip on the halves where
+  ``sin(phase)`` is positive / negative (continuous: the sine is 0 where the
+  gain switches); ``knee_swing_mult`` / ``knee_stance_mult`` do the same for
+  the knee term's positive (flexing) and negative halves.
+* steering ``s`` in [-1, 1] (+ = right): the hip amplitude of each leg is
+  multiplied by ``1 + stride_gain x s x side`` (side +1 left, -1 right), so
+  + steering shortens the right (inner) strides and lengthens the left; and a
+  stance-phase lateral sweep ``abd_gain x s x side x fore_aft x sin(phase)``
+  moves the front feet toward the inner side and the rear feet toward the
+  outer side during stance, which yaws the trunk the same way.
+
+Every command is clipped to [-1, 1].
+
+**How it is computed.** Every command is a linear combination of per-leg
+waveforms, kept in a *waveform table* of shape ``(channels, 4 legs, N robots)``
+(robots last, so each elementwise pass runs over one contiguous block):
+
+=========== =====================================================================
+channel     waveform (``psi``: the duty-factor-warped phase)
+=========== =====================================================================
+0, 1        ``cos(phase)``, ``sin(phase)``: the oscillator state itself
+2 .. 1+T    ``S_t = sin(psi + lead_t)``, terms t = hip (lead 0), knee, ankle
+2+T         ``sqrt(1 - cos(phase)) = sqrt(2) sin(phase / 2)``, the abduction bump
+3+T .. 2+2T ``max(S_t, 0)``, which carries the sign-dependent gains
+=========== =====================================================================
+
+(``T`` = joints per leg - 1.) Commands are ``table^T @ K`` with ``K`` derived once
+per config (:class:`CommandMap`). Without a duty-factor warp the ``S_t`` are
+linear in ``(cos, sin)``, so the oscillator step and their read-out can be one
+matrix product (:class:`WaveformMap`), and a step of any batch size is a
+handful of numpy calls on preallocated memory
+(:class:`spinalcpg.cpg.waveforms.WaveformTable`).
+"""
+
+from __future__ import annotations
+
+from functools import lru_cache
+
+import numpy as np
+
+from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS
+from spinalcpg.cpg.config import SpinalCPGConfig
+
+_HALF_PI = 0.5 * np.pi
+#: Tendon channels [yaw, lift, extend] are the joint terms [abd, knee, hip].
+TENDON_FROM_JOINT = (0, 2, 1)
+#: Channels of the waveform table holding the oscillator state.
+COS, SIN = 0, 1
+#: Largest value of the bump channel, sqrt(1 - cos(phase)) (the other channels: 1).
+_BUMP_MAX = np.sqrt(2.0)
+#: Slack of the clip test for the rounding of a float32 command (about 1e-7 per term).
+_ROUNDING_MARGIN = 1e-5
+
+
+def n_channels(terms: int) -> int:
+    """Rows of the waveform table for ``terms`` phase-shifted terms (2 or 3)."""
+    return 3 + 2 * terms
+
+
+def stance_centre(duty_factor: float) -> float:
+    """Phase (rad) at the middle of the stance, where the warped phase is 0."""
+    return -_HALF_PI + np.pi * duty_factor
+
+
+def warp_centred(centred: np.ndarray, duty_factor: float, out: np.ndarray | None = None) -> np.ndarray:
+    """The warped phase ``psi`` (rad, (-pi, pi]) of phases measured from the stance centre.
+
+    ``centred`` in (-pi, pi]; the stance ``|centred| <= pi beta`` maps linearly onto
+    ``[-pi/2, pi/2]`` (slope ``1/(2 beta)``), the swing onto the rest (slope
+    ``1/(2 (1 - beta))``): continuous, odd, and ``psi(+-pi) = +-pi``. ``out``: where
+    to write it (not ``centred`` itself), allocated when None.
+    """
+    slope_stance = 0.5 / duty_factor
+    slope_swing = 0.5 / (1.0 - duty_factor)
+    edge = np.pi * duty_factor
+    psi = np.maximum(centred, -edge, out=out)
+    np.minimum(psi, edge, out=psi)
+    psi *= slope_stance - slope_swing
+    psi += slope_swing * centred
+    return psi
+
+
+def warp_knots(duty_factor: float) -> tuple[np.ndarray, np.ndarray]:
+    """``(x, psi)`` knots of :func:`warp_centred` on [-pi, pi]: it is ``np.interp(centred, x, psi)``."""
+    edge = np.pi * duty_factor
+    return np.array([-np.pi, -edge, edge, np.pi]), np.array([-np.pi, -_HALF_PI, _HALF_PI, np.pi])
+
+
+class WaveformMap:
+    """How a config turns oscillator phasors into the waveform table.
+
+    Attributes:
+        terms: T, the phase-shifted terms (hip, knee(, ankle)).
+        leads: ``(T,)`` their phase leads over the hip (rad): 0, knee_offset(, ankle_offset).
+        duty_factor: the config's; ``warped`` is True unless it is 0.5; ``knots``:
+            :func:`warp_knots`.
+        rows: ``(Q - 2, 2)``: channels read out linearly from each leg's state, as
+            coefficients of (cos, sin). Unwarped: the ``S_t`` (Q = 2 + T); warped: cos
+            and sin of the phase from the stance centre (Q = 4).
+        readout: ``(Q x 4, 8)``: from ``[cos(phase) x 4, sin(phase) x 4]`` to the
+            state and the read-out channels (un-normalised when applied to an
+            un-normalised state).
+    """
+
+    def __init__(self, c: SpinalCPGConfig, terms: int) -> None:
+        self.terms = terms
+        self.leads = np.array([0.0, c.knee_offset, c.ankle_offset][:terms])
+        self.duty_factor = c.duty_factor
+        self.warped = c.duty_factor != 0.5
+        self.knots = warp_knots(c.duty_factor)
+        eye = np.eye(N_LEGS)
+        if self.warped:
+            cc, sc = np.cos(stance_centre(c.duty_factor)), np.sin(stance_centre(c.duty_factor))
+            self.rows = np.array([(cc, sc), (-sc, cc)])  # (coefficient of cos, of sin)
+        else:
+            self.rows = np.array([(np.sin(lead), np.cos(lead)) for lead in self.leads])
+        self.readout = np.block([[a * eye, b * eye] for a, b in [(1.0, 0.0), (0.0, 1.0), *self.rows]])
+
+
+class CommandMap:
+    """The linear map ``K`` from the waveform table to commands, and the clip bound.
+
+    ``commands = table.reshape(channels x 4, N)^T @ (a (straight + s per_steering))``
+    for amplitude ``a`` and steering ``s``; ``straight`` and ``per_steering`` are
+    ``(channels x 4, 4 J)``. ``bound_straight`` / ``bound_steering`` bound the
+    largest ``|command|`` per unit ``a`` and per unit ``a |s|`` (:func:`_bound`): when
+    ``a (bound_straight + |s| bound_steering) <= 1`` no command can leave [-1, 1].
+    """
+
+    def __init__(self, c: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> None:
+        terms = joints_per_leg - 1
+        n_rows = n_channels(terms) * N_LEGS
+        n_out = N_LEGS * joints_per_leg
+        self.straight = np.zeros((n_rows, n_out))
+        self.per_steering = np.zeros((n_rows, n_out))
+        order = TENDON_FROM_JOINT if tendons else tuple(range(joints_per_leg))
+        # (joint term, amplitude, gain where S_t > 0, gain where S_t < 0), t = term - 1
+        shaped = [
+            (1, c.hip_amplitude, c.stance_power, c.swing_power),
+            (2, c.knee_amplitude, c.knee_swing_mult, c.knee_stance_mult),
+            (3, c.ankle_amplitude, 1.0, 1.0),
+        ][:terms]
+        bump_row = (2 + terms) * N_LEGS
+        for leg in range(N_LEGS):
+            col = {term: leg * joints_per_leg + slot for slot, term in enumerate(order)}
+            hip_row = 2 * N_LEGS + leg
+            self.straight[bump_row + leg, col[0]] = c.abd_amplitude / _BUMP_MAX  # bump: sqrt(2) sin(phase / 2)
+            self.per_steering[hip_row, col[0]] = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
+            for t, (term, amp, positive, negative) in enumerate(shaped):
+                wave = (2 + t) * N_LEGS + leg
+                rect = (3 + terms + t) * N_LEGS + leg
+                # gain g+ where S > 0, g- where S < 0:  g- S + (g+ - g-) max(S, 0)
+                self.straight[wave, col[term]] = amp * negative
+                self.straight[rect, col[term]] = amp * (positive - negative)
+            stride = c.steering_stride_gain * LEG_SIDE[leg]
+            for row in (hip_row, (3 + terms) * N_LEGS + leg):
+                self.per_steering[row, col[1]] = stride * self.straight[row, col[1]]
+        #: per-leg blocks ``(channel, leg, slot)`` of the two matrices (see :meth:`per_leg`)
+        self.straight_blocks = self.per_leg(self.straight)
+        self.steering_blocks = self.per_leg(self.per_steering)
+        used = self.straight_blocks != 0
+        used_steered = used | (self.steering_blocks != 0)
+        #: per joint slot, the channels that contribute to it, without / with steering
+        self.slot_channels = {False: _channels_per_slot(used), True: _channels_per_slot(used_steered)}
+        #: the terms t whose rectified channel max(S_t, 0) this map reads
+        self.rectified = [t for t in range(terms) if used_steered[3 + terms + t].any()]
+        self._cast: dict[np.dtype, tuple[np.ndarray, np.ndarray]] = {}
+        self.bound_straight = _bound(self.straight, terms)
+        self.bound_steering = _bound(self.per_steering, terms)
+
+    def matrix(self, amplitude: float, steering: float) -> np.ndarray:
+        """``a (straight + s per_steering)`` for scalar amplitude and steering."""
+        if steering == 0.0:
+            return amplitude * self.straight
+        return amplitude * (self.straight + steering * self.per_steering)
+
+    def blocks(self, amplitude: float, steering: float) -> np.ndarray:
+        """The per-leg blocks of :meth:`matrix`."""
+        if steering == 0.0:
+            return amplitude * self.straight_blocks
+        return amplitude * (self.straight_blocks + steering * self.steering_blocks)
+
+    def cast_blocks(self, dtype: np.dtype) -> tuple[np.ndarray, np.ndarray]:
+        """``(straight_blocks, steering_blocks)`` in ``dtype`` (cached)."""
+        if dtype not in self._cast:
+            self._cast[dtype] = (self.straight_blocks.astype(dtype), self.steering_blocks.astype(dtype))
+        return self._cast[dtype]
+
+    @staticmethod
+    def per_leg(matrix: np.ndarray) -> np.ndarray:
+        """A command matrix's per-leg blocks ``(channel, leg, slot)``: commands are per leg
+        (the matrix is block-diagonal in the legs), ``command[leg, j] = sum over channels of
+        blocks[channel, leg, j] x table[channel, leg]``."""
+        legs = np.arange(N_LEGS)
+        return matrix.reshape(-1, N_LEGS, N_LEGS, matrix.shape[1] // N_LEGS)[:, legs, legs, :]
+
+    def may_clip(self, amplitude, steering) -> bool:
+        """Whether some command could leave [-1, 1] (conservative: False guarantees it cannot)."""
+        a = amplitude if isinstance(amplitude, float) else float(np.max(amplitude))
+        s = abs(steering) if isinstance(steering, float) else float(np.max(np.abs(steering)))
+        return a * (self.bound_straight + s * self.bound_steering) > 1.0 - _ROUNDING_MARGIN
+
+
+def _channels_per_slot(used: np.ndarray) -> list[list[int]]:
+    """For each slot j of ``used`` ``(channel, leg, slot)``, the channels used by some leg."""
+    return [np.flatnonzero(used[:, :, j].any(axis=1)).tolist() for j in range(used.shape[-1])]
+
+
+def _bound(k: np.ndarray, terms: int) -> float:
+    """Largest ``|table^T @ k|`` over every possible table, per unit input (rigorous, tight).
+
+    A term's wave ``S`` in [-1, 1] and its rectified copy ``max(S, 0)`` contribute
+    ``k_w S + k_r max(S, 0)``, at most ``max(|k_w|, |k_w + k_r|)``; the bump at most
+    ``sqrt(2) |k_bump|``; the state channels have no weight.
+    """
+    rows = k.reshape(n_channels(terms), N_LEGS, -1)
+    waves, bump, rect = rows[2: 2 + terms], rows[2 + terms], rows[3 + terms:]
+    per_term = np.maximum(np.abs(waves), np.abs(waves + rect)).sum(axis=0)
+    return float((per_term + _BUMP_MAX * np.abs(bump)).sum(axis=0).max())
+
+
+@lru_cache(maxsize=64)
+def waveform_map(config: SpinalCPGConfig, terms: int) -> WaveformMap:
+    """The (cached) :class:`WaveformMap` of a config."""
+    return WaveformMap(config, terms)
+
+
+@lru_cache(maxsize=64)
+def command_map(config: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> CommandMap:
+    """The (cached) :class:`CommandMap` of a config."""
+    return CommandMap(config, joints_per_leg, tendons)

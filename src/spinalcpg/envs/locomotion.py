@@ -1,0 +1,152 @@
+"""``SpinalCPGEnv``: a Gymnasium environment in which the agent is the actor behind the competence gate.
+
+## Description
+A quadruped (the menagerie Unitree Go2 or the dm_control quadruped) walks with
+the package's spinal CPG. The agent's action is the *actor's* command, of the
+CPG's layout; inside the environment the CPG steps, the heading is held by the
+brainstem (:class:`~spinalcpg.brainstem.heading.HeadingController` steers the
+CPG), and the competence gate blends ``motor = CPG x w + action x (1 - w)``.
+The CPG weight ``w`` starts at 0.9 and falls (rate-limited) as the *actor's*
+competence rises (:mod:`spinalcpg.gating.competence`): an agent that does
+nothing or acts at random keeps w at 0.9; one whose commands would walk on
+their own is handed up to 60 % of the control.
+
+## Action Space
+``Box(-1, 1, (12,), float32)``: per leg (FL, FR, RL, RR) ``[abd, hip, knee]``
+(Go2) or ``[yaw, lift, extend]`` (dm quadruped), the package's command
+conventions (:mod:`spinalcpg.conventions`). Non-finite actions raise ValueError.
+
+## Observation Space
+``Box(-inf, inf, (56,), float32)``, :meth:`ActorObservation.vector
+<spinalcpg.actors.base.ActorObservation.vector>`: joint positions (12, rad),
+joint velocities / 10 (12), trunk up_z, height / standing height, forward,
+lateral and vertical speed / 2 (heading frame), yaw rate (rad/s), heading minus
+the start heading (rad), cos and sin of the four CPG phases (8), the CPG's
+command this step (12), the CPG weight w, foot contacts (4).
+
+## Rewards
+``reward = v / v_target + upright_weight x upright_score(up_z)`` per step, minus
+``fall_penalty`` on the step that falls (:func:`~spinalcpg.gating.competence.walking_reward`):
+``v`` is the trunk velocity along the episode's start heading (m/s), ``v_target``
+the ``target_speed_mps``, ``upright_score`` 1 at up_z >= 0.9 and 0 at the fall
+threshold 0.3.
+
+## Starting State
+The robot's standing pose with the start perturbation (``perturbation``, see
+``MujocoBody.reset``) drawn from the environment's seeded generator; the CPG at
+its initial phases. A reset *with a seed* (or ``options={"reset_competence": True}``)
+also starts a new actor life (competence 0, w 0.9); a reset without one keeps the
+competence earned so far, so w carries over episodes.
+
+## Episode End
+Terminated when the robot falls (:func:`spinalcpg.bodies.falls.is_fallen`:
+trunk below 0.45 x standing height or up_z < 0.3); the fall also costs
+competence. Truncated after ``max_episode_steps`` (registered: 1000 control
+steps, 10 s at both robots' default 100 Hz control).
+
+## Arguments
+* ``robot``: ``"go2"`` or ``"dm-quadruped"``; default ``"go2"``.
+* ``target_speed_mps``: speed that earns reward 1 and full competence credit
+  (m/s, > 0); default None = 0.8 x the robot's CPG-only speed, measured at
+  construction by a 10 s rollout (seed 0).
+* ``perturbation``: start perturbation, in [0, 1]; default 0.5.
+* ``upright_weight``: reward weight of uprightness (>= 0); default 0.5.
+* ``fall_penalty``: reward subtracted on a fall (>= 0); default 10.
+* ``gait``, ``config_path``: the CPG configuration (see ``spinalcpg walk``);
+  default the shipped trot.
+
+## Info
+``competence``, ``cpg_weight``, ``forward_speed_mps``, ``falls`` (this actor
+life), ``motor_command`` (the blended command sent to the body).
+"""
+
+from __future__ import annotations
+
+import math
+
+import gymnasium as gym
+import numpy as np
+from gymnasium import spaces
+
+from spinalcpg.actors.base import ActorObservation, forward_speed, observation_size
+from spinalcpg.bodies.falls import is_fallen
+from spinalcpg.brainstem.heading import HeadingController
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, check_command, cpg_only_speed
+from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
+
+#: Reward subtracted on the step that falls (default).
+FALL_PENALTY = 10.0
+#: Reward weight of uprightness (default).
+UPRIGHT_WEIGHT = 0.5
+
+
+def _non_negative(name: str, value) -> float:
+    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not (
+        math.isfinite(value) and value >= 0
+    ):
+        raise ValueError(f"{name} must be a finite number >= 0, got {value!r}")
+    return float(value)
+
+
+class SpinalCPGEnv(gym.Env):
+    """See the module docstring (Gymnasium v5 style)."""
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, robot: str = "go2", target_speed_mps: float | None = None, perturbation: float = 0.5,
+                 upright_weight: float = UPRIGHT_WEIGHT, fall_penalty: float = FALL_PENALTY,
+                 gait: str | None = None, config_path: str | None = None):
+        from spinalcpg.cli.common import build
+
+        self.body, self.cpg, _ = build(robot, gait, config_path)
+        if not (isinstance(perturbation, (int, float)) and 0.0 <= perturbation <= 1.0):
+            raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
+        self.perturbation = float(perturbation)
+        self.upright_weight = _non_negative("upright_weight", upright_weight)
+        self.fall_penalty = _non_negative("fall_penalty", fall_penalty)
+        if target_speed_mps is None:
+            target_speed_mps = TARGET_SPEED_FRACTION * cpg_only_speed(self.body, self.cpg, 0, self.perturbation)
+        self.gate = ActorGate(CompetenceEstimator(target_speed_mps, self.body.control_dt))
+        self.target_speed_mps = self.gate.estimator.target_speed_mps
+        self._step_cpg = self.cpg.compute_tendon if self.body.layout == "tendons" else self.cpg.compute
+        self.heading = HeadingController()
+        n = self.body.n_commands
+        self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
+        self.observation_space = spaces.Box(-np.inf, np.inf, (observation_size(n),), dtype=np.float32)
+
+    def _advance_cpg(self) -> np.ndarray:
+        mod = self.heading(self._state)
+        self._cpg_command = self._step_cpg(self.body.control_dt, mod.arousal, mod.freq_scale, mod.amp_scale,
+                                           mod.steering)
+        return ActorObservation(self._state, self.cpg.phases, self._cpg_command, self.gate.cpg_weight,
+                                self.body.standing_height, self._start_yaw).vector()
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        if seed is not None or (options or {}).get("reset_competence", False):
+            self.gate.reset()
+        self._state = self.body.reset(self.np_random, self.perturbation)
+        self._start_yaw = self._state.yaw
+        self.cpg.reset()
+        self.heading.reset()
+        obs = self._advance_cpg()
+        return obs, self._info(forward_speed(self._state, self._start_yaw), self._cpg_command)
+
+    def step(self, action):
+        action = check_command(action, self.body.n_commands, "action")
+        speed = forward_speed(self._state, self._start_yaw)
+        motor = self.gate.step(self._state, speed, self._cpg_command, action, fell=False)
+        self.body.step(motor)
+        self._state = state = self.body.state()
+        fallen = is_fallen(state, self.body.standing_height)
+        speed = forward_speed(state, self._start_yaw)
+        reward = walking_reward(speed, state.up_z, self.target_speed_mps, self.upright_weight)
+        if fallen:
+            self.gate.fall()
+            reward -= self.fall_penalty
+        obs = self._advance_cpg()
+        return obs, float(reward), bool(fallen), False, self._info(speed, motor)
+
+    def _info(self, speed: float, motor: np.ndarray) -> dict:
+        return {"competence": self.gate.competence, "cpg_weight": self.gate.cpg_weight,
+                "forward_speed_mps": speed, "falls": self.gate.falls, "motor_command": np.asarray(motor)}

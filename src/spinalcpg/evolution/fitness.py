@@ -1,0 +1,147 @@
+"""Fitness of a genome: rollouts on a few seeds, scored from their RolloutResult.
+
+The score of one rollout (higher is better, in m/s-like units)::
+
+    score = v - w_fall * falls - w_drift * drift / T - w_heading * |heading| / T
+              - w_cot * max(0, CoT - cot_target)
+
+with ``v`` the mean forward speed (m/s; the rollout stops at the first fall,
+so a fall also costs the distance not walked), ``drift`` the lateral drift (m),
+``heading`` the heading change (rad), ``T`` the duration (s) and ``CoT`` the
+mechanical cost of transport, capped at ``NO_MOVE_COT`` (which a robot that
+did not move gets), so that a robot that barely moves is not scored on the
+blow-up of energy / tiny distance. A genome's fitness is the mean score over its seeds, each
+seed starting from a randomly perturbed state (``perturbation``).
+
+:func:`evaluate_genome` is a pure function of ``(task, x, seeds)``: the same
+arguments give the same scores on any backend and in any process.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import functools
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from spinalcpg.bodies import make_body
+from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.evolution.genome import Genome
+from spinalcpg.sim.rollout import run_rollout
+
+#: CoT charged to a rollout that did not move (no path to divide by), and the cap of every CoT.
+NO_MOVE_COT = 10.0
+#: Score of a genome that decodes to an invalid profile or config.
+INVALID_SCORE = -10.0
+#: Metrics of RolloutResult averaged into a genome's record.
+METRIC_KEYS = ("mean_forward_speed_mps", "distance_m", "lateral_drift_m", "heading_change_deg",
+               "falls", "cost_of_transport", "energy_j")
+
+
+@dataclass(frozen=True)
+class FitnessWeights:
+    """Weights of the fitness terms (see the module docstring).
+
+    Attributes:
+        fall: per fall (m/s). Default 1.0. Valid: >= 0.
+        drift: per m/s of lateral drift rate. Default 1.0. Valid: >= 0.
+        heading: per rad/s of heading change rate. Default 1.0. Valid: >= 0.
+        cot: per unit of CoT above ``cot_target`` (m/s). Default 0.0 (CoT ignored). Valid: >= 0.
+        cot_target: CoT below which energy is free (-). Default 0.0 (a plain
+            linear CoT term). Valid: >= 0.
+    """
+
+    fall: float = 1.0
+    drift: float = 1.0
+    heading: float = 1.0
+    cot: float = 0.0
+    cot_target: float = 0.0
+
+    def __post_init__(self) -> None:
+        for name, value in ((f.name, getattr(self, f.name)) for f in dataclasses.fields(self)):
+            if not (math.isfinite(value) and value >= 0.0):
+                raise ValueError(f"fitness weight {name} must be a finite number >= 0, got {value!r}")
+
+    def score(self, metrics: dict) -> float:
+        """The score of one rollout's ``RolloutResult.to_dict()``."""
+        duration = metrics["duration_s"]
+        cot = metrics["cost_of_transport"]
+        cot = NO_MOVE_COT if cot is None else min(cot, NO_MOVE_COT)
+        return (metrics["mean_forward_speed_mps"]
+                - self.fall * metrics["falls"]
+                - self.drift * metrics["lateral_drift_m"] / duration
+                - self.heading * abs(math.radians(metrics["heading_change_deg"])) / duration
+                - self.cot * max(0.0, cot - self.cot_target))
+
+
+@dataclass(frozen=True)
+class RolloutTask:
+    """What every rollout of a run shares (picklable, sent to the workers).
+
+    Attributes:
+        robot: body name (``go2``, ``dm-quadruped``).
+        genome: the genome (holds the base config and profile).
+        seconds: rollout length (s), > 0.
+        perturbation: start perturbation scale 0..1 (``MujocoBody.reset``).
+        weights: fitness weights.
+    """
+
+    robot: str
+    genome: Genome
+    seconds: float
+    perturbation: float
+    weights: FitnessWeights
+
+
+def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) -> list[tuple[float, dict | None]]:
+    """``(score, metrics)`` of one rollout of genome ``x`` per start seed in ``seeds``.
+
+    A genome whose decoded config or profile is invalid scores
+    :data:`INVALID_SCORE` with metrics None on every seed.
+    """
+    try:
+        config, profile = task.genome.decode(x)
+        body = _make_body(task.robot, profile)
+    except ValueError:
+        return [(INVALID_SCORE, None)] * len(seeds)
+    cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+    out = []
+    for seed in seeds:
+        result = run_rollout(body, cpg, task.seconds, int(seed), perturbation=task.perturbation, stop_on_fall=True)
+        metrics = result.to_dict()
+        out.append((task.weights.score(metrics), metrics))
+    return out
+
+
+def mean_metrics(runs: list[dict | None]) -> dict | None:
+    """Mean of :data:`METRIC_KEYS` over a genome's rollouts (falls summed); None if any is invalid."""
+    if any(r is None for r in runs):
+        return None
+    out = {}
+    for key in METRIC_KEYS:
+        values = [r[key] for r in runs]
+        if key == "falls":
+            out[key] = int(sum(values))
+        elif any(v is None for v in values):
+            out[key] = None
+        else:
+            out[key] = float(np.mean(values))
+    out["lateral_drift_percent"] = 100.0 * out["lateral_drift_m"] / max(abs(out["distance_m"]), 1e-9)
+    out["rollouts"] = len(runs)
+    return out
+
+
+def _make_body(robot: str, profile: dict):
+    """The body with ``profile``; the Go2's model is compiled once per process and copied."""
+    if robot == "go2":
+        return make_body(robot, profile=profile, model=_go2_model())
+    return make_body(robot, profile=profile)
+
+
+@functools.lru_cache(maxsize=1)
+def _go2_model():
+    from spinalcpg.bodies.go2 import load_go2_model
+
+    return load_go2_model()

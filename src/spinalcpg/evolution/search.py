@@ -1,0 +1,280 @@
+"""The CMA-ES loop: ask, evaluate in parallel, tell, checkpoint, write the best.
+
+CMA-ES is Hansen's ``cma`` package, used as documented: the normalised genome
+lives in the box [0, 1]^n (``bounds``), ``popsize`` and ``seed`` are options,
+and the run stops when ``es.stop()`` reports one of cma's own termination
+criteria (``maxiter`` = the generation budget, ``tolfun``, ``tolx``, ...) or
+the wall-clock budget is spent. cma minimises, so it is told ``-fitness``.
+
+Seeds. ``seed`` (>= 1; cma treats 0 as "seed from the clock") seeds cma's
+sampling. The rollouts of generation ``g`` start from the perturbation seeds
+``SeedSequence([seed, g]).generate_state(n_seeds)``, the same for every
+individual of the generation (common random numbers: individuals are compared
+on the same starts) and new every generation (no config wins by fitting a fixed
+set of starts). The same seed and settings give the same run on every backend.
+
+Files. After every generation the checkpoint (settings, cma's state, the best
+so far, the history) and the output cpg_config.json (the best so far) are
+written atomically, so an interrupted run (Ctrl-C, a kill) leaves both, and
+``resume=True`` continues from the checkpoint exactly where the run stopped
+(cma samples from numpy's global generator, whose state is saved with cma's,
+so a resumed run equals an uninterrupted one). The checkpoint holds pickled
+state: only resume from checkpoints you wrote.
+"""
+
+from __future__ import annotations
+
+import base64
+import dataclasses
+import datetime
+import json
+import math
+import pickle
+import time
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import cma
+import numpy as np
+
+from spinalcpg.cpg.io import save_cpg_config, write_json_atomic
+from spinalcpg.evolution.fitness import FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
+from spinalcpg.evolution.genome import Genome
+
+CHECKPOINT_FORMAT = "spinalcpg/evolve-checkpoint"
+CHECKPOINT_VERSION = 1
+
+
+@dataclass(frozen=True)
+class EvolutionSettings:
+    """What a run searches and how (everything that must match to resume).
+
+    Attributes:
+        robot: body name. gait: gait name (provenance; the offsets are the base config's).
+        seconds: rollout length (s), > 0. Default 8.
+        seeds: rollouts per genome (perturbed starts), >= 1. Default 3.
+        popsize: CMA-ES population size, >= 2. Default 10.
+        sigma0: initial step size in normalised units (0, 1). Default 0.2.
+        seed: seeds cma and the rollout starts, >= 1. Default 1.
+        perturbation: start perturbation scale [0, 1]. Default 0.5.
+        weights: fitness weights.
+    """
+
+    robot: str
+    gait: str
+    seconds: float = 8.0
+    seeds: int = 3
+    popsize: int = 10
+    sigma0: float = 0.2
+    seed: int = 1
+    perturbation: float = 0.5
+    weights: FitnessWeights = field(default_factory=FitnessWeights)
+
+    def __post_init__(self) -> None:
+        checks = (
+            ("seconds", math.isfinite(self.seconds) and self.seconds > 0, "a number > 0"),
+            ("seeds", self.seeds >= 1, "an integer >= 1"),
+            ("popsize", self.popsize >= 2, "an integer >= 2"),
+            ("sigma0", 0.0 < self.sigma0 < 1.0, "in (0, 1)"),
+            ("seed", self.seed >= 1, "an integer >= 1 (cma treats 0 as 'from the clock')"),
+            ("perturbation", 0.0 <= self.perturbation <= 1.0, "in [0, 1]"),
+        )
+        for name, ok, what in checks:
+            if not ok:
+                raise ValueError(f"{name} must be {what}, got {getattr(self, name)!r}")
+
+    def to_dict(self) -> dict:
+        return dataclasses.asdict(self)
+
+
+@dataclass(frozen=True)
+class Budget:
+    """When to stop (besides cma's own criteria).
+
+    Attributes:
+        generations: total generations of the run (a resumed run counts the earlier ones), >= 1.
+        minutes: wall-clock budget of the whole run (min), None for none.
+    """
+
+    generations: int = 30
+    minutes: float | None = None
+
+    def __post_init__(self) -> None:
+        if self.generations < 1:
+            raise ValueError(f"generations must be >= 1, got {self.generations!r}")
+        if self.minutes is not None and not (math.isfinite(self.minutes) and self.minutes > 0):
+            raise ValueError(f"minutes must be a number > 0, got {self.minutes!r}")
+
+
+@dataclass
+class RunState:
+    """Progress of a run (what the checkpoint stores besides cma's state)."""
+
+    generation: int = 0
+    genomes: int = 0
+    rollouts: int = 0
+    elapsed_s: float = 0.0
+    best_fitness: float = -math.inf
+    best_x: list[float] | None = None
+    best_generation: int = 0
+    best_metrics: dict | None = None
+    history: list[dict] = field(default_factory=list)
+    stop: dict = field(default_factory=dict)
+
+
+def generation_seeds(seed: int, generation: int, n: int) -> tuple[int, ...]:
+    """The rollout start seeds of ``generation`` (see the module docstring)."""
+    return tuple(int(s) for s in np.random.SeedSequence([seed, generation]).generate_state(n))
+
+
+def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path, checkpoint: str | Path, *,
+           budget: Budget = Budget(), resume: bool = False, provenance: dict | None = None,
+           progress: bool = True) -> RunState:
+    """Run (or resume) CMA-ES; write the checkpoint and the best config every generation.
+
+    Args:
+        settings: the search settings.
+        genome: genes, base config and base profile.
+        backend: where to evaluate (:mod:`spinalcpg.evolution.backends`).
+        out: the cpg_config.json to write (the best so far).
+        checkpoint: the checkpoint file (JSON).
+        budget: generations and wall-clock limits.
+        resume: continue from ``checkpoint`` (its settings and genes must match).
+        provenance: extra provenance for the output's metadata (e.g. the base config's source).
+        progress: show a progress bar per generation.
+
+    Returns:
+        The final :class:`RunState`. On KeyboardInterrupt the files of the last
+        finished generation are kept, and the interrupt is re-raised.
+
+    Raises:
+        ValueError: resuming from a missing or mismatched checkpoint.
+    """
+    task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights)
+    identity = _identity(settings, genome)
+    if resume:
+        es, state = _load_checkpoint(Path(checkpoint), identity)
+    else:
+        es = cma.CMAEvolutionStrategy(genome.initial(), settings.sigma0, {
+            "bounds": [0.0, 1.0], "popsize": settings.popsize, "seed": settings.seed,
+            "maxiter": budget.generations, "verbose": -9, "verb_log": 0, "verb_disp": 0,
+        })
+        state = RunState()
+    es.opts.set({"maxiter": budget.generations})  # a resumed run may extend the budget
+    bar = _bar(budget.generations, state.generation, settings.robot) if progress else None
+    started = time.perf_counter() - state.elapsed_s
+    try:
+        while not _should_stop(es, state, budget, started):
+            _generation(es, state, task, settings, backend)
+            state.elapsed_s = time.perf_counter() - started
+            state.history[-1]["elapsed_s"] = round(state.elapsed_s, 1)
+            _write_checkpoint(Path(checkpoint), identity, es, state)
+            _write_best(Path(out), settings, genome, state, budget, provenance)
+            if bar is not None:
+                last = state.history[-1]
+                bar.set_postfix(best=f"{state.best_fitness:.3f}", mean=f"{last['mean']:.3f}")
+                bar.update(1)
+    finally:
+        if bar is not None:
+            bar.close()
+    return state
+
+
+def _generation(es, state: RunState, task: RolloutTask, settings: EvolutionSettings, backend) -> None:
+    seeds = generation_seeds(settings.seed, state.generation, settings.seeds)
+    xs = es.ask()
+    runs = backend.map(evaluate_genome, [(task, np.asarray(x), seeds) for x in xs])
+    fitness = [float(np.mean([score for score, _ in r])) for r in runs]
+    es.tell(xs, [-f for f in fitness])
+    state.generation += 1
+    state.genomes += len(xs)
+    state.rollouts += len(xs) * len(seeds)
+    i = int(np.argmax(fitness))
+    if fitness[i] > state.best_fitness:
+        state.best_fitness = fitness[i]
+        state.best_x = [float(v) for v in xs[i]]
+        state.best_generation = state.generation
+        state.best_metrics = mean_metrics([m for _, m in runs[i]])
+    state.history.append({"generation": state.generation, "best": fitness[i], "mean": float(np.mean(fitness)),
+                          "sigma": float(es.sigma)})
+
+
+def _should_stop(es, state: RunState, budget: Budget, started: float) -> bool:
+    stop = dict(es.stop())
+    if budget.minutes is not None and time.perf_counter() - started >= 60.0 * budget.minutes:
+        stop["minutes"] = budget.minutes
+    if stop:
+        state.stop = {k: (v if isinstance(v, (int, float, str)) else str(v)) for k, v in stop.items()}
+    return bool(stop)
+
+
+def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
+    """What a checkpoint must match to be resumed, as JSON."""
+    return json.loads(json.dumps({
+        "settings": settings.to_dict(),
+        "genes": [dataclasses.asdict(g) for g in genome.genes],
+        "base_config": dataclasses.asdict(genome.base_config),
+        "base_profile": genome.base_profile,
+    }))
+
+
+def _write_checkpoint(path: Path, identity: dict, es, state: RunState) -> None:
+    write_json_atomic(path, {
+        "format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION, **identity,
+        "state": dataclasses.asdict(state),
+        "cma": base64.b64encode(pickle.dumps((es, np.random.get_state()))).decode("ascii"),
+    })
+
+
+def _load_checkpoint(path: Path, identity: dict):
+    try:
+        doc = json.loads(path.read_text(encoding="utf-8"))
+    except (OSError, json.JSONDecodeError) as exc:
+        raise ValueError(f"--resume: cannot read the checkpoint {path} ({exc})") from None
+    if doc.get("format") != CHECKPOINT_FORMAT or doc.get("version") != CHECKPOINT_VERSION:
+        raise ValueError(f"--resume: {path} is not a spinalcpg evolve checkpoint (version {CHECKPOINT_VERSION})")
+    for key, value in identity.items():
+        if doc.get(key) != value:
+            raise ValueError(f"--resume: the checkpoint {path} was written with other {key}; "
+                             f"run with the same options or without --resume")
+    es, numpy_state = pickle.loads(base64.b64decode(doc["cma"]))
+    np.random.set_state(numpy_state)  # cma samples from numpy's global generator
+    return es, RunState(**doc["state"])
+
+
+def _write_best(path: Path, settings: EvolutionSettings, genome: Genome, state: RunState, budget: Budget,
+                provenance: dict | None) -> None:
+    from spinalcpg import __version__
+
+    config, profile = genome.decode(np.asarray(state.best_x))
+    metadata = {
+        "fitness": state.best_fitness,
+        "generation": state.best_generation,
+        "metrics": state.best_metrics,
+        "body_profile": profile,
+        "genome": genome.values(np.asarray(state.best_x)),
+        "provenance": {
+            "method": "cma-es",
+            "robot": settings.robot,
+            "gait": settings.gait,
+            "seed": settings.seed,
+            "budget": {"generations_run": state.generation, "generations_max": budget.generations,
+                       "minutes_max": budget.minutes, "popsize": settings.popsize,
+                       "genomes_evaluated": state.genomes, "rollouts": state.rollouts,
+                       "rollout_seconds": settings.seconds, "seeds_per_genome": settings.seeds,
+                       "wall_s": round(state.elapsed_s, 1)},
+            "settings": settings.to_dict(),
+            "stop": state.stop,
+            "package_version": __version__,
+            "cma_version": cma.__version__,
+            "date": datetime.date.today().isoformat(),
+            **(provenance or {}),
+        },
+    }
+    save_cpg_config(path, config, json.loads(json.dumps(metadata)))
+
+
+def _bar(total: int, initial: int, robot: str):
+    from tqdm import tqdm
+
+    return tqdm(total=total, initial=initial, desc=f"evolve {robot}", unit="gen", smoothing=0.3)

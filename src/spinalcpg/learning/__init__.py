@@ -1,0 +1,1 @@
+"""Online learning behind the competence gate (``spinalcpg learn``)."""

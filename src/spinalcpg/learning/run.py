@@ -1,0 +1,240 @@
+"""Online learning behind the competence gate: the loop of ``spinalcpg learn`` and its benchmark.
+
+The robot walks for ``steps`` control steps in ``rows`` rollouts of equal length
+(:func:`~spinalcpg.sim.rollout.run_rollout` with ``auto_reset``: a fall
+resets the robot and the CPG and the run goes on), with the heading held by
+the brainstem (:class:`~spinalcpg.brainstem.heading.HeadingController` steers
+the CPG; the actor sees the heading error and learns the steered command from
+the efference copy like the rest); one :class:`GatedMotor`
+lives through all of them, so the actor's weights, its competence and the CPG
+weight carry over. Each rollout gives one row of the table (its
+:class:`~spinalcpg.sim.metrics.RolloutResult` plus competence and weight
+at its end); the per-window history (1 s) gives the curve.
+
+The final figures cover the last ``final_steps`` control steps (50k, or the
+last third of shorter runs): the CPG weight at the end, falls, and the mean
+trunk velocity along its heading as a fraction of the CPG-only speed measured
+the same way (:func:`~spinalcpg.gating.actor_gate.cpg_only_speed`, seed of the run).
+"""
+
+from __future__ import annotations
+
+from dataclasses import asdict, dataclass, field
+
+import numpy as np
+
+from spinalcpg.actors.base import Actor
+from spinalcpg.actors.simple import CPGCopyActor, RandomActor, ZeroActor
+from spinalcpg.actors.snn import SpikingActor
+from spinalcpg.brainstem.heading import HeadingController
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord, cpg_only_speed
+from spinalcpg.gating.competence import CompetenceEstimator
+from spinalcpg.sim.metrics import RolloutResult
+from spinalcpg.sim.rollout import run_rollout
+
+#: Actor names the tools accept.
+ACTORS: tuple[str, ...] = ("snn", "zero", "random", "cpg-copy")
+#: The final span the figures cover, at most (control steps).
+FINAL_STEPS = 50_000
+#: Windows (1 s) in the curve's trailing speed mean.
+SMOOTH_WINDOWS = 10
+#: Steps between progress-bar updates.
+PROGRESS_EVERY = 100
+
+
+def make_actor(name: str, n_commands: int, control_dt: float, seed: int = 0) -> Actor:
+    """The actor called ``name`` (one of :data:`ACTORS`); ValueError for another name."""
+    if name == "snn":
+        from spinalcpg.actors.snn import SpikingActorConfig
+
+        return SpikingActor(n_commands, control_dt, SpikingActorConfig(seed=seed))
+    if name == "zero":
+        return ZeroActor(n_commands)
+    if name == "random":
+        return RandomActor(n_commands, seed=seed)
+    if name == "cpg-copy":
+        return CPGCopyActor(n_commands)
+    raise ValueError(f"actor must be one of {list(ACTORS)}, got {name!r}")
+
+
+@dataclass
+class LearningResult:
+    """What a learning run measured (see the module docstring)."""
+
+    robot: str
+    actor: str
+    seed: int
+    steps: int
+    control_dt: float
+    cpg_speed_mps: float
+    rows: list[dict]
+    history: list[WindowRecord]
+    final_steps: int
+    final_cpg_weight: float
+    final_competence: float
+    final_falls: int
+    final_speed_mps: float
+    falls: int
+    wall_s: float
+    #: The last rollout (the last table row), with its trace, the gate weight included.
+    last_rollout: RolloutResult | None = field(default=None, compare=False, repr=False)
+
+    @property
+    def final_speed_fraction(self) -> float:
+        return self.final_speed_mps / self.cpg_speed_mps
+
+    def to_dict(self) -> dict:
+        out = asdict(self)
+        out.pop("last_rollout")
+        out["final_speed_fraction"] = self.final_speed_fraction
+        out["history"] = {key: [getattr(h, key) for h in self.history] for key in WindowRecord.__dataclass_fields__}
+        return out
+
+
+def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 150_000, seed: int = 0, *,
+                 perturbation: float = 0.5, gait: str | None = None, config_path: str | None = None,
+                 variant: str | None = None,
+                 rows: int = 10, progress: bool = True, on_row=None) -> LearningResult:
+    """Run ``actor`` online behind the competence gate for ``steps`` control steps.
+
+    Args:
+        robot: ``"go2"`` or ``"dm-quadruped"``.
+        actor: a name from :data:`ACTORS` or an :class:`Actor`.
+        steps: control steps, >= rows (rounded down to a multiple of ``rows``).
+        seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed
+            measurement and the actor.
+        perturbation: start perturbation 0..1 of every (re)start.
+        gait, config_path, variant: the CPG configuration (see ``spinalcpg walk``).
+        rows: table rows (rollouts), >= 1.
+        progress: show one progress bar for the whole run.
+        on_row: optional ``on_row(row_dict)`` called after each rollout.
+
+    Raises:
+        ValueError: bad ``steps``/``rows``/``actor``, or a CPG that does not walk.
+    """
+    import time
+
+    from spinalcpg.cli.common import build
+
+    if isinstance(rows, bool) or not isinstance(rows, int) or rows < 1:
+        raise ValueError(f"rows must be an integer >= 1, got {rows!r}")
+    if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < rows:
+        raise ValueError(f"steps must be an integer >= rows ({rows}), got {steps!r}")
+    body, cpg, _ = build(robot, gait, config_path, variant)
+    agent = make_actor(actor, body.n_commands, body.control_dt, seed) if isinstance(actor, str) else actor
+    name = actor if isinstance(actor, str) else type(actor).__name__
+    cpg_speed = cpg_only_speed(body, cpg, seed, perturbation)
+    gate = ActorGate(CompetenceEstimator(TARGET_SPEED_FRACTION * cpg_speed, body.control_dt))
+    gated = GatedMotor(agent, cpg, body, gate)
+    per_row = int(steps) // rows
+    bar = _bar(per_row * rows, f"{body.name} learn ({name})") if progress else None
+    motor = _ProgressMotor(gated, gate, bar)
+
+    table: list[dict] = []
+    wall0 = time.perf_counter()
+    rng = np.random.default_rng(seed)
+    for i in range(rows):
+        gated.new_episode(rng)
+        result = run_rollout(body, cpg, per_row * body.control_dt, seed + i, motor=motor,
+                             descending=HeadingController(), perturbation=perturbation, auto_reset=True,
+                             record=i == rows - 1)
+        table.append(_row(i, per_row, result, gate))
+        if on_row is not None:
+            on_row(table[-1])
+    if bar is not None:
+        bar.close()
+    total = per_row * rows
+    final_steps = min(FINAL_STEPS, total // 3) if total >= 3 else total
+    final_steps = max(final_steps, 1)
+    history = list(gate.history)
+    final = [h for h in history if h.step > total - final_steps]
+    falls_before = next((h.falls for h in reversed(history) if h.step <= total - final_steps), 0)
+    return LearningResult(
+        robot=body.name, actor=name, seed=int(seed), steps=total, control_dt=body.control_dt,
+        cpg_speed_mps=cpg_speed, rows=table, history=history, final_steps=final_steps,
+        final_cpg_weight=gate.cpg_weight, final_competence=gate.competence,
+        final_falls=gate.falls - falls_before,
+        final_speed_mps=float(np.mean([h.speed_mps for h in final])) if final else float("nan"),
+        falls=gate.falls, wall_s=time.perf_counter() - wall0, last_rollout=result,
+    )
+
+
+class _ProgressMotor:
+    """The gated motor, advancing the progress bar; exposes ``cpg_weight`` for the rollout's trace."""
+
+    def __init__(self, gated: GatedMotor, gate: ActorGate, bar) -> None:
+        self.gated, self.gate, self.bar, self.calls = gated, gate, bar, 0
+
+    @property
+    def cpg_weight(self) -> float:
+        return self.gate.cpg_weight
+
+    def __call__(self, state, cpg_command):
+        self.calls += 1
+        if self.bar is not None and self.calls % PROGRESS_EVERY == 0:
+            self.bar.update(PROGRESS_EVERY)
+            self.bar.set_postfix(w=f"{self.gate.cpg_weight:.3f}", c=f"{self.gate.competence:.3f}", refresh=False)
+        return self.gated(state, cpg_command)
+
+
+def _row(i: int, per_row: int, result: RolloutResult, gate: ActorGate) -> dict:
+    recent = gate.history[-max(1, len(gate.history) // (i + 1)):]
+    return {
+        "step": (i + 1) * per_row, "time_s": (i + 1) * per_row * result.duration_s / max(result.control_steps, 1),
+        "competence": gate.competence, "cpg_weight": gate.cpg_weight,
+        "agreement": float(np.mean([h.agreement for h in recent])),
+        "speed_mps": result.mean_forward_speed_mps, "falls": result.falls,
+        "cost_of_transport": result.cost_of_transport,
+    }
+
+
+def _bar(total: int, desc: str):
+    from tqdm import tqdm
+
+    return tqdm(total=total, desc=desc, unit="step", smoothing=0.1)
+
+
+ROW_HEADER = (f"{'step':>8s} {'time s':>8s} {'competence':>10s} {'CPG w':>6s} {'agree':>6s} "
+              f"{'speed m/s':>9s} {'falls':>5s}")
+
+
+def format_row(row: dict) -> str:
+    """One table line of a row dict (``ROW_HEADER`` names the columns)."""
+    return (f"{row['step']:>8d} {row['time_s']:>8.0f} {row['competence']:>10.3f} {row['cpg_weight']:>6.3f} "
+            f"{row['agreement']:>6.3f} {row['speed_mps']:>9.3f} {row['falls']:>5d}")
+
+
+def plot_learning_curve(result: LearningResult, path: str, title: str | None = None) -> None:
+    """Competence, CPG weight, agreement and speed against control steps, as a PNG at ``path``."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    h = result.history
+    steps = np.array([r.step for r in h])
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 6), sharex=True)
+    top.plot(steps, [r.competence for r in h], label="competence")
+    top.plot(steps, [r.cpg_weight for r in h], label="CPG weight w")
+    top.plot(steps, [r.agreement for r in h], alpha=0.4, lw=0.8, label="agreement (R^2, per 1 s)")
+    top.axhline(0.45, color="grey", ls=":", lw=1)
+    top.set_ylim(-0.02, 1.02)
+    top.set_ylabel("-")
+    top.legend(loc="center right", fontsize=8)
+    speed = np.array([r.speed_mps for r in h])
+    span = min(SMOOTH_WINDOWS, len(speed))
+    smooth = np.convolve(speed, np.ones(span) / span, mode="valid")
+    bottom.plot(steps, speed, alpha=0.3, lw=0.6, color="C2")
+    bottom.plot(steps[span - 1:], smooth, color="C2", label=f"forward speed ({span} s trailing mean)")
+    bottom.axhline(result.cpg_speed_mps, color="k", ls="--", lw=1, label="CPG only")
+    bottom.axhline(0.8 * result.cpg_speed_mps, color="grey", ls=":", lw=1, label="80 % of CPG only")
+    falls = np.flatnonzero(np.diff([0] + [r.falls for r in h]))
+    if falls.size:
+        bottom.plot(steps[falls], speed[falls], "rx", label="fall")
+    bottom.set_xlabel("control step")
+    bottom.set_ylabel("m/s")
+    bottom.legend(loc="lower right", fontsize=8)
+    fig.suptitle(title or f"{result.robot}: {result.actor} actor behind the competence gate (seed {result.seed})")
+    fig.tight_layout()
+    fig.savefig(path, dpi=120)
+    plt.close(fig)

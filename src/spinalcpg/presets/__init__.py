@@ -1,0 +1,99 @@
+"""The CPG configurations shipped with the package, per robot and gait.
+
+Files live in ``spinalcpg/presets/data/<robot>_<gait>.json`` (our cpg_config format,
+with their provenance in the metadata). :func:`default_config` is what
+``spinalcpg walk`` uses when no ``--config`` is given.
+
+Each shipped config was tuned or evolved together with a body profile (PD
+gains, joint scales), stored in its metadata as ``body_profile``: a config
+belongs with its profile, so build the pair with :func:`make_walker` (or pass
+``profile=metadata["body_profile"]`` to :func:`spinalcpg.bodies.make_body`).
+"""
+
+from __future__ import annotations
+
+import dataclasses
+from importlib import resources
+from pathlib import Path
+
+from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.gaits import gait_offsets
+from spinalcpg.cpg.io import load_cpg_config
+from spinalcpg.cpg.network import SpinalCPG
+
+#: The variant ``fetch`` and ``learn`` prefer where a robot ships it: the hand-tuned Go2 trot
+#: (1.66 m/s), which turns and brakes reliably, where the evolved trot was selected for
+#: straight-line speed and efficiency and falls in hard turns.
+MANEUVERING_VARIANT = "handtuned"
+
+
+def preset_path(robot: str, gait: str, variant: str | None = None) -> Path | None:
+    """Path of the shipped config for ``robot``, ``gait`` and ``variant``, or None if none is shipped.
+
+    Files are named ``<robot>_<gait>.json``, variants ``<robot>_<gait>-<variant>.json``.
+    """
+    if robot not in ROBOTS:
+        raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+    name = f"{robot}_{gait}" + (f"-{variant}" if variant else "")
+    path = Path(str(resources.files("spinalcpg.presets") / "data" / f"{name}.json"))
+    return path if path.is_file() else None
+
+
+def shipped_presets() -> list[tuple[str, str, str | None]]:
+    """``(robot, gait, variant)`` of every shipped config (variant None for the default one)."""
+    out = []
+    for entry in (resources.files("spinalcpg.presets") / "data").iterdir():
+        name = Path(str(entry)).stem
+        for robot in ROBOTS:
+            if name.startswith(robot + "_"):
+                gait, _, variant = name[len(robot) + 1:].partition("-")
+                out.append((robot, gait, variant or None))
+    return sorted(out, key=lambda row: (row[0], row[1], row[2] or ""))
+
+
+def default_config(robot: str, gait: str = "trot", variant: str | None = None) -> tuple[SpinalCPGConfig, dict]:
+    """The shipped config for ``robot`` and ``gait`` (and ``variant``), and its metadata.
+
+    If no config is shipped for that gait, the robot's trot config (of the same
+    variant) is used with the gait's offsets (metadata ``"derived_from"`` says so).
+
+    Raises:
+        ValueError: for an unknown robot, gait or variant, or a robot without a trot config.
+    """
+    offsets = gait_offsets(gait)
+    path = preset_path(robot, gait, variant)
+    if path is not None:
+        return load_cpg_config(path)
+    trot = preset_path(robot, "trot", variant)
+    if trot is None:
+        what = f"variant {variant!r} of robot {robot!r}" if variant else f"robot {robot!r}"
+        raise ValueError(f"no shipped configuration for {what}")
+    config, meta = load_cpg_config(trot)
+    config = dataclasses.replace(config, phase_offsets=tuple(float(o) for o in offsets))
+    return config, {**meta, "derived_from": trot.stem, "gait": gait}
+
+
+def maneuvering_variant(robot: str, gait: str = "trot") -> str | None:
+    """:data:`MANEUVERING_VARIANT` if ``robot`` ships it (for ``gait`` or its trot), else None."""
+    if preset_path(robot, gait, MANEUVERING_VARIANT) or preset_path(robot, "trot", MANEUVERING_VARIANT):
+        return MANEUVERING_VARIANT
+    return None
+
+
+def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
+                **body_kwargs) -> tuple[MujocoBody, SpinalCPG]:
+    """The body and CPG of the shipped configuration for ``robot`` and ``gait``, matched.
+
+    The body gets the profile stored with the config (``metadata["body_profile"]``),
+    the CPG the config and the body's layout.
+
+    Args:
+        robot: ``"go2"`` or ``"dm-quadruped"``.
+        gait: a gait name (see :func:`default_config`).
+        variant: a shipped variant (e.g. :data:`MANEUVERING_VARIANT`), or None for the default.
+        **body_kwargs: further arguments of the body adapter (e.g. ``model=`` for a scene).
+    """
+    config, meta = default_config(robot, gait, variant)
+    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    return body, SpinalCPG(body.n_commands, body.joints_per_leg, config)

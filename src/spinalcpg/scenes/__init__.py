@@ -1,0 +1,1 @@
+"""Scenes: the world a body walks in (floor, terrain, ball)."""

@@ -1,0 +1,1 @@
+"""Running the control loop: the loop itself, rollouts and their metrics."""

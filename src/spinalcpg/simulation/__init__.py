@@ -1,1 +1,0 @@
-"""Simulation: rollouts of a body driven by a CPG, their metrics, and scenes."""

@@ -1,0 +1,1 @@
+"""Tasks: what a walker is asked to do (walk, fetch a ball, the reference protocol)."""

@@ -1,1 +1,0 @@
-"""Tools built on the simulation layer: evolution, actors, environments and the CLI."""
