@@ -36,7 +36,7 @@ def actor_speed(steps: int) -> float:
     """Spiking actor act + learn calls per CPU second on recorded Go2 observations."""
     from spinalcpg.actors.base import ActorObservation
     from spinalcpg.actors.snn import SpikingActor
-    from spinalcpg.cli.common import build
+    from spinalcpg.presets import build
     from spinalcpg.sim.rollout import run_rollout
 
     body, cpg, _ = build("go2", None, None)

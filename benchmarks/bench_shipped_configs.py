@@ -18,8 +18,7 @@ import time
 import numpy as np
 from tqdm import tqdm
 
-from spinalcpg.cli.common import build, resolve_config
-from spinalcpg.presets import shipped_presets
+from spinalcpg.presets import build, resolve_config, shipped_presets
 from spinalcpg.sim.rollout import run_rollout
 
 

@@ -6,9 +6,9 @@ import pytest
 from spinalcpg.actors import CPGCopyActor, RandomActor, SpikingActor, SpikingActorConfig, ZeroActor
 from spinalcpg.actors.base import ActorObservation, observation_size
 from spinalcpg.brainstem.heading import HeadingController
-from spinalcpg.cli.common import build
 from spinalcpg.gating.actor_gate import ActorGate, GatedMotor, check_command
 from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate
+from spinalcpg.presets import build
 from spinalcpg.sim.rollout import run_rollout
 
 #: Go2 trot speed is about 1.6 m/s; the tools ask for 80 % of it.

@@ -54,10 +54,9 @@ def test_go2_env_spaces_reward_and_gate(go2_env):
 
 
 def test_go2_env_is_truncated_at_its_time_limit(go2_env):
-    go2_env.reset(seed=0)
-    cpg_copy = go2_env.unwrapped
-    for _ in range(1000):
-        _, _, terminated, truncated, info = go2_env.step(cpg_copy._cpg_command.astype(np.float32))
+    _, info = go2_env.reset(seed=0)
+    for _ in range(1000):  # a CPG copy: the action is the CPG's command of the step
+        _, _, terminated, truncated, info = go2_env.step(info["cpg_command"].astype(np.float32))
         assert not terminated
     assert truncated and info["competence"] > 0.3  # a CPG copy earns 1 - exp(-10 s / 20 s) in 10 s
 

@@ -83,10 +83,11 @@ def test_heading_controller_sign_and_turn_rate_limit():
     hc = HeadingController(target_yaw=-math.radians(90.0), gains=gains)
     hc(_state(time=0.0))
     assert hc(_state(time=0.1)).steering > 0.0
-    # holds the heading it starts with; a reset (time going back) restarts it
+    # holds the heading it starts with; a reset (the control loop calls it) restarts it
     hold = HeadingController()
     assert hold(_state(yaw=1.0, time=0.0)).steering == 0.0
     assert hold(_state(yaw=1.1, time=0.01)).steering > 0.0
+    hold.reset()
     hold(_state(yaw=-2.0, time=0.0))
     assert hold.target == -2.0
 

@@ -109,15 +109,16 @@ class BallChaser:
         self.brake = brake
         self.hold_bearing_m = hold_bearing_m
         self.heading = HeadingController(gains=gains)
-        self.distance_m = math.inf
+        self.reset()
+
+    def reset(self) -> None:
+        """A new run (the control loop calls it at every reset): not arrived, the heading afresh."""
         #: Whether the chaser has arrived at the ball (and stands).
         self.arrived = False
-        self._last_time = -math.inf
+        self.distance_m = math.inf
+        self.heading.reset()
 
     def __call__(self, state: BodyState) -> Drive:
-        if state.time < self._last_time:  # the rollout reset the robot
-            self.arrived = False
-        self._last_time = state.time
         ball = np.asarray(self.ball_position(), dtype=float)
         dx, dy = ball[0] - state.position[0], ball[1] - state.position[1]
         self.distance_m = math.hypot(dx, dy) - self.ball_radius_m

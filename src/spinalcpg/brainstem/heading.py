@@ -18,8 +18,8 @@ is clamped and frozen while the output saturates (anti-wind-up).
 
 :class:`HeadingController` is a ``descending`` function for
 :func:`spinalcpg.sim.rollout.run_rollout` (``state -> Drive``). It
-measures time from the state, so it needs no ``dt``; a state whose time is
-earlier than the last one (a reset) restarts it.
+measures time from the state, so it needs no ``dt``; the control loop calls
+its :meth:`~HeadingController.reset` at every reset of the body.
 """
 
 from __future__ import annotations
@@ -120,8 +120,6 @@ class HeadingController:
     def steering(self, state: BodyState) -> float:
         """The steering in [-max_steering, max_steering] for ``state`` (+ turns right)."""
         g = self.gains
-        if self._last_time is not None and state.time < self._last_time:
-            self.reset()
         if self.target is None:
             self.target = state.yaw
         if self.setpoint is None:

@@ -3,17 +3,14 @@
 from __future__ import annotations
 
 import argparse
-import dataclasses
 import math
 
 import numpy as np
 
-from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
-from spinalcpg.cpg.config import SpinalCPGConfig
-from spinalcpg.cpg.gaits import GAITS, gait_offsets
-from spinalcpg.cpg.io import load_cpg_config, write_json_atomic
-from spinalcpg.cpg.network import SpinalCPG
-from spinalcpg.presets import default_config, maneuvering_variant
+from spinalcpg.bodies import ROBOTS
+from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.cpg.io import write_json_atomic
+from spinalcpg.presets import maneuvering_variant
 from spinalcpg.sim.metrics import RolloutResult
 
 
@@ -35,47 +32,12 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
 
 
-def resolve_config(robot: str, gait: str | None, config_path: str | None,
-                   variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
-    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
-    if config_path is not None:
-        config, meta = load_cpg_config(config_path)
-        source = config_path
-        if gait is not None:
-            config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
-            source += f" with {gait} offsets"
-        return config, meta, source
-    config, meta = default_config(robot, gait or "trot", variant)
-    origin = meta.get("provenance", {}).get("method", "shipped")
-    name = f"{robot} {gait or 'trot'}" + (f" {variant}" if variant else "")
-    source = f"shipped {name} ({origin})"
-    if "derived_from" in meta:
-        source = f"shipped {meta['derived_from']} with {gait} offsets"
-    return config, meta, source
-
-
-def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
-    """A CPG of the body's layout (4 x 3 commands: joints, or tendon channels)."""
-    return SpinalCPG(body.n_commands, body.joints_per_leg, config)
-
-
 def maneuvering_variant_for(args) -> str | None:
     """``--variant``, or, without ``--variant`` and ``--config``, the robot's maneuvering variant
     (:func:`spinalcpg.presets.maneuvering_variant`): what ``fetch`` and ``learn`` run by default."""
     if args.variant is not None or args.config is not None:
         return args.variant
     return maneuvering_variant(args.robot, args.gait or "trot")
-
-
-def build(robot: str, gait: str | None, config_path: str | None, variant: str | None = None, **body_kwargs):
-    """(body, cpg, config source) for the options.
-
-    A config whose metadata carries a ``body_profile`` (shipped configs do) sets
-    the body's profile too.
-    """
-    config, meta, source = resolve_config(robot, gait, config_path, variant)
-    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
-    return body, make_cpg(body, config), source
 
 
 #: (key in RolloutResult.to_dict(), key in the JSON output, label, format)

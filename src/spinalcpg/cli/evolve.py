@@ -21,7 +21,6 @@ import argparse
 import sys
 
 from spinalcpg.bodies import make_body
-from spinalcpg.cli.common import resolve_config
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.evolution import (
@@ -34,6 +33,7 @@ from spinalcpg.evolution import (
     profile_dict,
 )
 from spinalcpg.evolution.backends import BACKENDS
+from spinalcpg.presets import resolve_config
 
 
 def add_parser(sub) -> None:

@@ -13,7 +13,8 @@ from __future__ import annotations
 import argparse
 
 from spinalcpg.bodies.base import parse_ball_xy
-from spinalcpg.cli.common import add_robot_options, maneuvering_variant_for, resolve_config, write_json
+from spinalcpg.cli.common import add_robot_options, maneuvering_variant_for, write_json
+from spinalcpg.presets import resolve_config
 from spinalcpg.tasks.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
 
 #: (FetchResult field, label, format)

@@ -11,8 +11,9 @@ from __future__ import annotations
 
 import argparse
 
-from spinalcpg.cli.common import build, result_json, write_json
+from spinalcpg.cli.common import result_json, write_json
 from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.presets import build
 from spinalcpg.sim.rollout import run_rollout
 
 ROBOT = "go2"

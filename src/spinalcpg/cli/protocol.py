@@ -14,7 +14,8 @@ import argparse
 
 import numpy as np
 
-from spinalcpg.cli.common import build, result_json, write_json
+from spinalcpg.cli.common import result_json, write_json
+from spinalcpg.presets import build
 from spinalcpg.sim.rollout import run_rollout
 
 #: The reference project's published figures (Go2, 10 seeds, 250 s).

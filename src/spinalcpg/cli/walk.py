@@ -10,8 +10,9 @@ import contextlib
 
 from tqdm import tqdm
 
-from spinalcpg.cli.common import add_robot_options, build, print_summary, result_json, write_json
+from spinalcpg.cli.common import add_robot_options, print_summary, result_json, write_json
 from spinalcpg.cpg.drive import Drive
+from spinalcpg.presets import build
 from spinalcpg.sim.rollout import run_rollout
 
 

@@ -4,6 +4,8 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
+import numpy as np
+
 
 @dataclass(frozen=True)
 class Drive:
@@ -20,3 +22,17 @@ class Drive:
     amp_scale: float = 1.0
     freq_scale: float = 1.0
     arousal: float = 0.5
+
+
+@dataclass(frozen=True)
+class Feedback:
+    """Sensory feedback into the oscillators for one control step (from the reflex stages).
+
+    Attributes:
+        phase_shift: per leg (FL, FR, RL, RR) a phase change added to the
+            oscillator this step (rad; + advances the leg), shape ``(4,)`` or
+            ``(N, 4)`` for a batch; None for none. Phase resetting at touchdown
+            and load (Tegotae) feedback write it; see :mod:`spinalcpg.reflexes`.
+    """
+
+    phase_shift: np.ndarray | None = None

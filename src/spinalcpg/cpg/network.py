@@ -32,6 +32,7 @@ import numpy as np
 
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
 from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.drive import Drive, Feedback
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.cpg.oscillators import (
@@ -191,6 +192,34 @@ class BatchedSpinalCPG:
             )
         return self._step(dt, arousal, freq_scale, amp_scale, steering, True)
 
+    def step(self, dt: float, drive: Drive = Drive(), feedback: Feedback | None = None,  # noqa: B008 -- frozen
+             tendons: bool = False) -> np.ndarray:
+        """The one entry point: a step under ``drive`` with sensory ``feedback``; ``(N, n_actuators)``.
+
+        Args:
+            dt: step (s), > 0; the body's control period.
+            drive: the descending :class:`~spinalcpg.cpg.drive.Drive` (scalars or ``(N,)`` arrays).
+            feedback: :class:`~spinalcpg.cpg.drive.Feedback`, or None: its ``phase_shift``
+                (rad, ``(4,)`` or ``(N, 4)``) is added to the leg phases before the step.
+            tendons: per-leg ``[yaw, lift, extend]`` commands (as :meth:`compute_tendon`)
+                instead of per-joint ones.
+        """
+        if tendons and self.n_actuators != N_LEGS * len(TENDON_CHANNELS):
+            raise ValueError(
+                f"tendon commands need n_actuators == {N_LEGS * len(TENDON_CHANNELS)}, got {self.n_actuators}"
+            )
+        if feedback is not None and feedback.phase_shift is not None:
+            self.shift_phases(feedback.phase_shift)
+        return self._step(dt, drive.arousal, drive.freq_scale, drive.amp_scale, drive.steering, tendons)
+
+    def shift_phases(self, shift) -> None:
+        """Add ``shift`` (rad, ``(4,)`` or ``(N, 4)``, finite) to the leg phases now."""
+        shift = np.asarray(shift, dtype=float)
+        if shift.shape not in ((N_LEGS,), (self.n_robots, N_LEGS)) or not np.isfinite(shift).all():
+            raise ValueError(f"phase_shift must be finite with shape ({N_LEGS},) or ({self.n_robots}, {N_LEGS}), "
+                             f"got {shift!r}")
+        self._table.set_phasors(self._table.phasors() * np.exp(1j * shift))
+
     def get_cpg_weight(self) -> float:
         """The spec's weight schedule: start -> end linearly over cpg_weight_fade_steps."""
         c = self.config
@@ -319,6 +348,11 @@ class SpinalCPG:
                        amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:
         """One step of per-leg ``[yaw, lift, extend]`` commands in [-1, 1], shape ``(12,)``."""
         return self.batch.compute_tendon(dt, arousal, freq_scale, amp_scale, steering)[0]
+
+    def step(self, dt: float, drive: Drive = Drive(), feedback: Feedback | None = None,  # noqa: B008 -- frozen
+             tendons: bool = False) -> np.ndarray:
+        """The one entry point (see :meth:`BatchedSpinalCPG.step`); shape ``(n_actuators,)``."""
+        return self.batch.step(dt, drive, feedback, tendons)[0]
 
     def get_cpg_weight(self) -> float:
         return self.batch.get_cpg_weight()

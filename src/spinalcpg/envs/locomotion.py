@@ -57,7 +57,8 @@ steps, 10 s at both robots' default 100 Hz control).
 
 ## Info
 ``competence``, ``cpg_weight``, ``forward_speed_mps``, ``falls`` (this actor
-life), ``motor_command`` (the blended command sent to the body).
+life), ``motor_command`` (the blended command sent to the body), ``cpg_command`` (the CPG's
+command of the next step, which the observation holds too).
 """
 
 from __future__ import annotations
@@ -71,8 +72,11 @@ from gymnasium import spaces
 from spinalcpg.actors.base import ActorObservation, forward_speed, observation_size
 from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.brainstem.heading import HeadingController
-from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, check_command, cpg_only_speed
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, ActorGate, check_command
 from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
+from spinalcpg.presets import build
+from spinalcpg.sim.calibration import cpg_only_speed
+from spinalcpg.sim.loop import ControlLoop, standard_stages
 
 #: Reward subtracted on the step that falls (default).
 FALL_PENALTY = 10.0
@@ -96,8 +100,6 @@ class SpinalCPGEnv(gym.Env):
     def __init__(self, robot: str = "go2", target_speed_mps: float | None = None, perturbation: float = 0.5,
                  upright_weight: float = UPRIGHT_WEIGHT, fall_penalty: float = FALL_PENALTY,
                  gait: str | None = None, config_path: str | None = None):
-        from spinalcpg.cli.common import build
-
         self.body, self.cpg, _ = build(robot, gait, config_path)
         if not (isinstance(perturbation, (int, float)) and 0.0 <= perturbation <= 1.0):
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
@@ -108,45 +110,42 @@ class SpinalCPGEnv(gym.Env):
             target_speed_mps = TARGET_SPEED_FRACTION * cpg_only_speed(self.body, self.cpg, 0, self.perturbation)
         self.gate = ActorGate(CompetenceEstimator(target_speed_mps, self.body.control_dt))
         self.target_speed_mps = self.gate.estimator.target_speed_mps
-        self._step_cpg = self.cpg.compute_tendon if self.body.layout == "tendons" else self.cpg.compute
-        self.heading = HeadingController()
+        self._action_gate = ActionGate(self.gate)
+        self.loop = ControlLoop(self.body, [*standard_stages(self.body, self.cpg, HeadingController()),
+                                            self._action_gate])
         n = self.body.n_commands
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (observation_size(n),), dtype=np.float32)
 
-    def _advance_cpg(self) -> np.ndarray:
-        mod = self.heading(self._state)
-        self._cpg_command = self._step_cpg(self.body.control_dt, mod.arousal, mod.freq_scale, mod.amp_scale,
-                                           mod.steering)
-        return ActorObservation(self._state, self.cpg.phases, self._cpg_command, self.gate.cpg_weight,
+    def _observe(self) -> np.ndarray:
+        """Plan the next step (brainstem, CPG, reflexes) and return what the agent sees of it."""
+        signals = self.loop.plan()
+        return ActorObservation(signals.state, self.cpg.phases, signals.cpg_command, self.gate.cpg_weight,
                                 self.body.standing_height, self._start_yaw).vector()
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
         if seed is not None or (options or {}).get("reset_competence", False):
             self.gate.reset()
-        self._state = self.body.reset(self.np_random, self.perturbation)
-        self._start_yaw = self._state.yaw
-        self.cpg.reset()
-        self.heading.reset()
-        obs = self._advance_cpg()
-        return obs, self._info(forward_speed(self._state, self._start_yaw), self._cpg_command)
+        state = self.loop.reset(self.np_random, self.perturbation)
+        self._start_yaw = state.yaw
+        obs = self._observe()
+        return obs, self._info(forward_speed(state, self._start_yaw), self.loop.signals.cpg_command)
 
     def step(self, action):
-        action = check_command(action, self.body.n_commands, "action")
-        speed = forward_speed(self._state, self._start_yaw)
-        motor = self.gate.step(self._state, speed, self._cpg_command, action, fell=False)
-        self.body.step(motor)
-        self._state = state = self.body.state()
+        self._action_gate.action = check_command(action, self.body.n_commands, "action")
+        state = self.loop.act()
         fallen = is_fallen(state, self.body.standing_height)
         speed = forward_speed(state, self._start_yaw)
         reward = walking_reward(speed, state.up_z, self.target_speed_mps, self.upright_weight)
         if fallen:
-            self.gate.fall()
+            self.loop.fell()
             reward -= self.fall_penalty
-        obs = self._advance_cpg()
+        motor = self._action_gate.motor
+        obs = self._observe()
         return obs, float(reward), bool(fallen), False, self._info(speed, motor)
 
     def _info(self, speed: float, motor: np.ndarray) -> dict:
         return {"competence": self.gate.competence, "cpg_weight": self.gate.cpg_weight,
-                "forward_speed_mps": speed, "falls": self.gate.falls, "motor_command": np.asarray(motor)}
+                "forward_speed_mps": speed, "falls": self.gate.falls, "motor_command": np.asarray(motor),
+                "cpg_command": self.loop.signals.cpg_command.copy()}

@@ -1,4 +1,4 @@
-"""An actor behind the competence gate, as a ``motor`` function for ``run_rollout``.
+"""An actor behind the competence gate: the acting stage of the control loop.
 
 :class:`ActorGate` holds the actor's competence and the CPG weight and blends
 one actor command with the CPG's; the Gymnasium environments use it directly.
@@ -15,33 +15,11 @@ import numpy as np
 
 from spinalcpg.actors.base import Actor, ActorObservation, forward_speed
 from spinalcpg.bodies.base import BodyState, MujocoBody
-from spinalcpg.bodies.falls import is_fallen
-from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, walking_reward
-from spinalcpg.sim.rollout import run_rollout
 
 #: Fraction of the CPG-only speed that the competence estimator asks of the actor.
 TARGET_SPEED_FRACTION = 0.8
-#: Length of the CPG-only rollout that measures the robot's CPG speed (s).
-CALIBRATION_SECONDS = 10.0
-
-
-def cpg_only_speed(body: MujocoBody, cpg: SpinalCPG, seed: int = 0, perturbation: float = 0.5,
-                   seconds: float = CALIBRATION_SECONDS) -> float:
-    """The robot's CPG-only speed (m/s): the mean over ``seconds`` of the trunk's velocity along
-    its start heading (about the measure the competence windows use), from a rollout with the
-    heading held by :class:`~spinalcpg.brainstem.heading.HeadingController`; resets body and CPG.
-
-    Raises:
-        ValueError: if the CPG alone does not walk forward (speed <= 0).
-    """
-    trace = run_rollout(body, cpg, seconds, seed, perturbation=perturbation, record=True,
-                        descending=HeadingController()).trace
-    speed = float(np.mean(trace.forward_speed * np.cos(trace.yaw - trace.yaw[0])))
-    if not speed > 0.0:
-        raise ValueError(f"the CPG alone does not walk forward on {body.name} (speed {speed:.3f} m/s)")
-    return speed
 
 
 def check_command(command, n: int, name: str = "actor command") -> np.ndarray:
@@ -104,8 +82,7 @@ class ActorGate:
         self.estimator.fall()
         self.falls += 1
 
-    def step(self, state: BodyState, speed: float, cpg_command: np.ndarray, actor_command: np.ndarray,
-             fell: bool) -> np.ndarray:
+    def step(self, state: BodyState, speed: float, cpg_command: np.ndarray, actor_command: np.ndarray) -> np.ndarray:
         """Blend at the current weight, then update competence and weight; returns the motor command.
 
         Args:
@@ -113,13 +90,10 @@ class ActorGate:
             speed: its trunk velocity along the episode's start heading (m/s).
             cpg_command: the CPG's command this step.
             actor_command: the actor's (checked) command this step.
-            fell: whether a fall happened since the previous step.
         """
         motor = self.gate.blend(cpg_command, actor_command)
         est = self.estimator
         windows = est.windows
-        if fell:
-            self.fall()
         est.update(actor_command, motor, speed, state.up_z)
         self.gate.step(est.competence, est.control_dt)
         self.steps += 1
@@ -133,11 +107,10 @@ class ActorGate:
 class GatedMotor:
     """``motor(state, cpg_command)``: an actor blended with the CPG by an :class:`ActorGate`.
 
-    Falls are read from the states it is given: the shared fall definition
-    (:func:`spinalcpg.bodies.falls.is_fallen`), or a reset of the body
-    (simulated time going back), which ``run_rollout(..., auto_reset=True)``
-    does right after a fall. Call :meth:`new_episode` before each rollout so
-    that its own reset is not taken for a fall.
+    A stage of the control loop (:class:`~spinalcpg.sim.loop.MotorStage`): the loop
+    calls :meth:`reset` at every reset of the body (the actor's episode starts
+    again, the next state's heading is forward) and :meth:`on_fall` when the
+    robot falls (the fall costs competence).
 
     Args:
         actor: the actor.
@@ -154,33 +127,71 @@ class GatedMotor:
         self.standing_height = body.standing_height
         self.learn = learn and actor.learns
         self.target_speed = gate.estimator.target_speed_mps
-        self.new_episode()
+        self.reset()
 
     @property
     def cpg_weight(self) -> float:
         return self.gate.cpg_weight
 
     def new_episode(self, rng: np.random.Generator | None = None) -> None:
-        """Before a rollout: its reset is not a fall; the next state's heading is forward."""
-        self._last_time = None
-        self._fallen = False
-        self._start_yaw = None
+        """Before a rollout: the actor's episode starts with a fresh random generator from ``rng``."""
         self.actor.reset(rng)
+        self.reset()
+
+    def reset(self) -> None:
+        """The body was reset: the actor's episode starts again; the next state's heading is forward."""
+        self._start_yaw = None
+        self.actor.reset()
+
+    def on_fall(self) -> None:
+        """The robot fell: the gate registers it (competence pays for it)."""
+        self.gate.fall()
 
     def __call__(self, state: BodyState, cpg_command: np.ndarray) -> np.ndarray:
-        fallen = is_fallen(state, self.standing_height)
-        was_reset = self._last_time is not None and state.time < self._last_time
-        fell = (fallen and not self._fallen) or was_reset
-        if was_reset:
-            self.actor.reset()
-        if was_reset or self._start_yaw is None:
+        if self._start_yaw is None:
             self._start_yaw = state.yaw
-        self._fallen, self._last_time = fallen, state.time
         obs = ActorObservation(state, self.cpg.phases, cpg_command, self.gate.cpg_weight, self.standing_height,
                                self._start_yaw)
         action = check_command(self.actor.act(obs), self.actor.n_commands)
         speed = forward_speed(state, self._start_yaw)
-        motor = self.gate.step(state, speed, cpg_command, action, fell)
+        motor = self.gate.step(state, speed, cpg_command, action)
         if self.learn:
             self.actor.learn(walking_reward(speed, state.up_z, self.target_speed), motor)
         return motor
+
+
+class ActionGate:
+    """The gate as the loop's acting stage, for an action chosen outside the loop (a Gymnasium agent).
+
+    Set :attr:`action` (checked, shape ``(n_commands,)``) before
+    :meth:`~spinalcpg.sim.loop.ControlLoop.act`; the stage blends it with the
+    CPG's command at the gate's weight, updates competence, and leaves the
+    blend in :attr:`motor`.
+
+    Args:
+        gate: the actor's competence and gate.
+    """
+
+    acts = True
+
+    def __init__(self, gate: ActorGate) -> None:
+        self.gate = gate
+        self.reset()
+
+    def reset(self) -> None:
+        """The body was reset: speed is measured along the next state's heading."""
+        self.start_yaw: float | None = None
+        self.action: np.ndarray | None = None
+        self.motor: np.ndarray | None = None
+
+    def on_fall(self) -> None:
+        self.gate.fall()
+
+    def __call__(self, signals) -> None:
+        if self.action is None:
+            raise ValueError("ActionGate.action must be set before the loop acts")
+        state = signals.state
+        if self.start_yaw is None:
+            self.start_yaw = state.yaw
+        speed = forward_speed(state, self.start_yaw)
+        signals.command = self.motor = self.gate.step(state, speed, signals.cpg_command, self.action)

@@ -27,8 +27,10 @@ from spinalcpg.actors.base import Actor
 from spinalcpg.actors.simple import CPGCopyActor, RandomActor, ZeroActor
 from spinalcpg.actors.snn import SpikingActor
 from spinalcpg.brainstem.heading import HeadingController
-from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord, cpg_only_speed
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord
 from spinalcpg.gating.competence import CompetenceEstimator
+from spinalcpg.presets import build
+from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
 
@@ -114,8 +116,6 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     """
     import time
 
-    from spinalcpg.cli.common import build
-
     if isinstance(rows, bool) or not isinstance(rows, int) or rows < 1:
         raise ValueError(f"rows must be an integer >= 1, got {rows!r}")
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < rows:
@@ -168,6 +168,12 @@ class _ProgressMotor:
     @property
     def cpg_weight(self) -> float:
         return self.gate.cpg_weight
+
+    def reset(self) -> None:
+        self.gated.reset()
+
+    def on_fall(self) -> None:
+        self.gated.on_fall()
 
     def __call__(self, state, cpg_command):
         self.calls += 1

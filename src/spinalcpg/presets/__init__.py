@@ -81,19 +81,54 @@ def maneuvering_variant(robot: str, gait: str = "trot") -> str | None:
     return None
 
 
+def resolve_config(robot: str, gait: str | None, config_path: str | None,
+                   variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
+    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
+    if config_path is not None:
+        config, meta = load_cpg_config(config_path)
+        source = config_path
+        if gait is not None:
+            config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
+            source += f" with {gait} offsets"
+        return config, meta, source
+    config, meta = default_config(robot, gait or "trot", variant)
+    origin = meta.get("provenance", {}).get("method", "shipped")
+    name = f"{robot} {gait or 'trot'}" + (f" {variant}" if variant else "")
+    source = f"shipped {name} ({origin})"
+    if "derived_from" in meta:
+        source = f"shipped {meta['derived_from']} with {gait} offsets"
+    return config, meta, source
+
+
+def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
+    """A CPG of the body's layout (4 x 3 commands: joints, or tendon channels)."""
+    return SpinalCPG(body.n_commands, body.joints_per_leg, config)
+
+
+def build(robot: str, gait: str | None = None, config_path: str | None = None, variant: str | None = None,
+          **body_kwargs) -> tuple[MujocoBody, SpinalCPG, str]:
+    """(body, cpg, config source) for the options.
+
+    A config whose metadata carries a ``body_profile`` (shipped configs do) sets
+    the body's profile too.
+    """
+    config, meta, source = resolve_config(robot, gait, config_path, variant)
+    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    return body, make_cpg(body, config), source
+
+
 def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
                 **body_kwargs) -> tuple[MujocoBody, SpinalCPG]:
     """The body and CPG of the shipped configuration for ``robot`` and ``gait``, matched.
 
     The body gets the profile stored with the config (``metadata["body_profile"]``),
-    the CPG the config and the body's layout.
+    the CPG the config and the body's layout (see :func:`build`, which also takes a file).
 
     Args:
-        robot: ``"go2"`` or ``"dm-quadruped"``.
+        robot: a registered robot name (:func:`spinalcpg.bodies.robot_names`).
         gait: a gait name (see :func:`default_config`).
         variant: a shipped variant (e.g. :data:`MANEUVERING_VARIANT`), or None for the default.
         **body_kwargs: further arguments of the body adapter (e.g. ``model=`` for a scene).
     """
-    config, meta = default_config(robot, gait, variant)
-    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
-    return body, SpinalCPG(body.n_commands, body.joints_per_leg, config)
+    body, cpg, _ = build(robot, gait, None, variant, **body_kwargs)
+    return body, cpg

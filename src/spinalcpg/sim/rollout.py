@@ -1,13 +1,9 @@
-"""Run a body with a CPG (and optionally descending control and an actor) and measure it.
+"""Run a body through the control loop for a while and measure it.
 
-One control step of :func:`run_rollout`:
-
-1. read the body's state;
-2. ask ``descending`` (brainstem: heading control, a ball chaser, ...) for the
-   CPG's modulation: steering, amp_scale, freq_scale, arousal;
-3. step the CPG with ``dt = body.control_dt`` (one definition of time);
-4. pass its command through ``motor`` (an actor blended in by a gate) if given;
-5. step the body for one control period.
+:func:`run_rollout` builds the loop (:mod:`spinalcpg.sim.loop`: brainstem ->
+sensory feedback -> CPG -> reflexes -> gate/actor -> body), resets it, and
+steps it for whole control periods, tracking the metrics
+(:mod:`spinalcpg.sim.metrics`) and falls (:mod:`spinalcpg.bodies.falls`).
 
 A seed fixes everything: the start perturbation is drawn from
 ``numpy.random.default_rng(seed)`` and MuJoCo is deterministic, so the same
@@ -17,7 +13,7 @@ seed gives the same numbers.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable
+from collections.abc import Callable, Sequence
 from dataclasses import dataclass
 
 import numpy as np
@@ -26,12 +22,8 @@ from spinalcpg.bodies.base import BodyState, MujocoBody
 from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.sim.loop import ControlLoop, DescendingFn, MotorFn, Signals, Stage, check_layout, standard_stages
 from spinalcpg.sim.metrics import RolloutResult, SegmentTracker
-
-#: ``descending(state) -> Drive``, called once per control step.
-DescendingFn = Callable[[BodyState], Drive]
-#: ``motor(state, cpg_command) -> command``, e.g. an actor blended in by a gate.
-MotorFn = Callable[[BodyState, np.ndarray], np.ndarray]
 
 
 @dataclass(frozen=True)
@@ -73,6 +65,8 @@ def run_rollout(
     *,
     descending: Drive | DescendingFn = Drive(),  # noqa: B008 -- frozen, shared safely
     motor: MotorFn | None = None,
+    reflexes: Sequence[Stage] = (),
+    stages: Sequence[Stage] | None = None,
     perturbation: float = 0.0,
     auto_reset: bool = False,
     stop_on_fall: bool = False,
@@ -91,6 +85,10 @@ def run_rollout(
         descending: fixed modulation, or a function of the state giving it each step.
         motor: optional ``(state, cpg_command) -> command`` (an actor and gate);
             if it has a ``cpg_weight`` attribute it is recorded in the trace.
+        reflexes: reflex stages (:mod:`spinalcpg.reflexes`), placed around the CPG
+            by :func:`~spinalcpg.sim.loop.standard_stages`.
+        stages: the whole stage list instead (then ``descending``, ``reflexes`` and
+            ``motor`` are not used; ``motor`` still names the weight to record).
         perturbation: start perturbation scale 0..1 (see ``MujocoBody.reset``).
         auto_reset: after a fall, reset the robot and the CPG and go on.
         stop_on_fall: end the rollout at the first fall (the duration stays
@@ -116,14 +114,13 @@ def run_rollout(
             f"dt {dt!r} s does not match the body's control period {body.control_dt!r} s"
         )
     check_layout(body, cpg)
+    loop = ControlLoop(body, stages if stages is not None else standard_stages(body, cpg, descending, reflexes, motor))
     rng = np.random.default_rng(seed)
     n_steps = max(1, int(round(seconds / body.control_dt)))
-    fixed = descending if isinstance(descending, Drive) else None
-    step_cpg = cpg.compute_tendon if body.layout == "tendons" else cpg.compute
     recorder = _Recorder(n_steps, body.n_commands) if record else None
+    weight_of = getattr(motor, "cpg_weight", None) is not None
 
-    state = body.reset(rng, perturbation)
-    cpg.reset()
+    state = loop.reset(rng, perturbation)
     tracker = SegmentTracker()
     tracker.start_segment(state.position, state.yaw)
     fallen = False
@@ -131,26 +128,23 @@ def run_rollout(
     bar = _progress_bar(n_steps, body.name) if progress else None
     wall0 = time.perf_counter()
     for k in range(n_steps):
-        mod = fixed if fixed is not None else descending(state)
-        cpg_command = step_cpg(body.control_dt, mod.arousal, mod.freq_scale, mod.amp_scale, mod.steering)
-        command = cpg_command if motor is None else motor(state, cpg_command)
-        body.step(command)
+        signals = loop.plan()
+        state = loop.act()
         if on_step is not None:
             on_step(body)
-        state = body.state()
         tracker.step(state.position, state.yaw, state.foot_contacts)
         if recorder is not None:
-            recorder.add(k, state, cpg.phases, cpg_command, command, mod, getattr(motor, "cpg_weight", np.nan))
+            recorder.add(k, state, cpg.phases, signals, motor.cpg_weight if weight_of else np.nan)
         now_fallen = is_fallen(state, body.standing_height)
         if now_fallen and not fallen:
             tracker.fell(state.time)
+            loop.fell()
             if stop_on_fall:
                 break
             if auto_reset:
                 tracker.end_segment(state.position)
                 energy_j += body.energy_j
-                state = body.reset(rng, perturbation)
-                cpg.reset()
+                state = loop.reset(rng, perturbation)
                 tracker.start_segment(state.position, state.yaw)
                 now_fallen = False
         fallen = now_fallen
@@ -165,18 +159,6 @@ def run_rollout(
         body.name, int(seed), n_steps * body.control_dt, energy_j + body.energy_j, body.mass,
         tracker.steps * body.n_substeps, wall, trace,
     )
-
-
-def check_layout(body: MujocoBody, cpg: SpinalCPG) -> None:
-    """Raise ValueError unless ``cpg`` produces commands of the body's layout."""
-    if cpg.n_actuators != body.n_commands:
-        raise ValueError(
-            f"the CPG makes {cpg.n_actuators} commands but {body.name} takes {body.n_commands}"
-        )
-    if body.layout == "joints" and cpg.joints_per_leg != body.joints_per_leg:
-        raise ValueError(
-            f"{body.name} has {body.joints_per_leg} joints per leg, the CPG {cpg.joints_per_leg}"
-        )
 
 
 def _progress_bar(total: int, name: str):
@@ -199,7 +181,7 @@ class _Recorder:
         self.amp_scale = np.zeros(n)
         self.cpg_weight = np.full(n, np.nan)
 
-    def add(self, k, state: BodyState, phases, cpg_command, command, mod: Drive, weight) -> None:
+    def add(self, k, state: BodyState, phases, signals: Signals, weight) -> None:
         self.time_s[k] = state.time
         self.position[k] = state.position
         self.yaw[k] = state.yaw
@@ -208,10 +190,10 @@ class _Recorder:
         )
         self.foot_contacts[k] = state.foot_contacts
         self.phases[k] = phases
-        self.cpg_commands[k] = cpg_command
-        self.commands[k] = command
-        self.steering[k] = mod.steering
-        self.amp_scale[k] = mod.amp_scale
+        self.cpg_commands[k] = signals.cpg_command
+        self.commands[k] = signals.command
+        self.steering[k] = signals.drive.steering
+        self.amp_scale[k] = signals.drive.amp_scale
         self.cpg_weight[k] = weight
 
     def trace(self, n: int) -> Trace:
