@@ -261,10 +261,12 @@ def test_fast_trot_with_the_yaw_mix_runs_over_one_metre_per_second():
     assert abs(drift) < 1.0 and abs(turn) < 0.3, (drift, turn)
 
 
-def test_with_ball_keeps_the_trunk_first_and_rests_the_ball_ahead():
-    b = DmQuadrupedBody(with_ball=True)
-    s = b.reset()
-    ball = b.data.qpos[b.ball_qpos_adr : b.ball_qpos_adr + 3]
-    assert ball[0] > 2.0 and abs(ball[1]) < 1e-9 and ball[2] < 0.2
-    assert s.height == pytest.approx(b.standing_height)
-    assert DmQuadrupedBody().ball_qpos_adr is None
+def test_a_ball_scene_keeps_the_trunk_first_and_rests_the_ball_where_asked():
+    from spinalcpg.scenes import make_ball_scene
+
+    scene = make_ball_scene("dm-quadruped", (3.0, 0.0))
+    s = scene.body.reset()
+    ball = scene.ball_position()
+    assert ball[0] == pytest.approx(3.0, abs=1e-3) and abs(ball[1]) < 1e-3 and ball[2] < 0.2
+    assert s.height == pytest.approx(scene.body.standing_height)
+    assert scene.body.data.qpos[0:3] == pytest.approx(DmQuadrupedBody().data.qpos[0:3], abs=1e-6)

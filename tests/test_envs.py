@@ -5,9 +5,9 @@ import numpy as np
 import pytest
 from gymnasium.utils.env_checker import check_env
 
-import spinalcpg.envs  # noqa: F401  (registers the ids)
+import spinalcpg
 from spinalcpg.actors.base import observation_size
-from spinalcpg.envs import ENV_IDS
+from spinalcpg.bodies.registry import ROBOTS
 
 #: Skip the CPG-only speed measurement at construction (about 0.8 x the Go2 trot).
 TARGET_SPEED = 1.3
@@ -20,9 +20,11 @@ def go2_env():
     env.close()
 
 
-def test_ids_are_registered():
-    for env_id in ENV_IDS:
-        assert env_id in gym.registry
+def test_import_spinalcpg_registers_every_robot_s_id_and_register_envs_names_it():
+    gym.register_envs(spinalcpg)
+    for entry in ROBOTS.values():
+        assert entry.env_id in gym.registry
+        assert gym.registry[entry.env_id].kwargs["robot"] == entry.name
 
 
 def test_go2_env_passes_the_env_checker(go2_env):

@@ -18,7 +18,7 @@ from spinalcpg.bodies.base import (
 from spinalcpg.brainstem.ball_chaser import BallBrake, BallChaser  # noqa: E402
 from spinalcpg.cli import main  # noqa: E402
 from spinalcpg.presets import default_config, maneuvering_variant  # noqa: E402
-from spinalcpg.scenes.ball import (  # noqa: E402
+from spinalcpg.scenes.builder import (  # noqa: E402
     BALL_BODY,
     BALL_MASS_KG,
     BALL_RADIUS_M,
@@ -40,7 +40,7 @@ def test_go2_ball_scene_puts_the_ball_back_at_every_reset():
     assert scene.body.state().position[:2] == pytest.approx([0.0, 0.0], abs=1e-9)  # robot unmoved
 
 
-def test_dm_quadruped_arena_ball_is_moved_to_the_asked_place():
+def test_dm_quadruped_ball_rests_at_the_asked_place_after_every_reset():
     pytest.importorskip("dm_control")
     scene = make_ball_scene("dm-quadruped", (2.0, 1.0))
     start = scene.ball_position()

@@ -102,6 +102,19 @@ def up_z_from_quaternion(quat: np.ndarray) -> float:
     return 1.0 - 2.0 * (x * x + y * y)
 
 
+def roll_pitch_from_quaternion(quat: np.ndarray) -> tuple[float, float]:
+    """The trunk's attitude as an IMU gives it: ``(roll, pitch)`` (rad), Z-Y-X Euler angles.
+
+    Roll is about the trunk's forward (+x) axis, + when the right side is down
+    (the left side up); pitch about its left (+y) axis, + when the nose is down.
+    Both are 0 upright and level; pitch is in [-pi/2, pi/2], roll in (-pi, pi].
+    """
+    w, x, y, z = np.asarray(quat, dtype=float).tolist()
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return roll, pitch
+
+
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:
     """Wrap an angle (rad) to (-pi, pi]; a float for a float."""
     if isinstance(angle, float):

@@ -1,4 +1,4 @@
-"""Body adapters: one small module per robot, selected by name.
+"""Body adapters: one small module per robot, found through the registry (:mod:`spinalcpg.bodies.registry`).
 
 =============== ======================================== ======================
 name            model                                    command layout
@@ -12,37 +12,54 @@ name            model                                    command layout
 
 from __future__ import annotations
 
-from spinalcpg.bodies.base import BodyState, MujocoBody
+from typing import TYPE_CHECKING
 
-ROBOTS: tuple[str, ...] = ("go2", "dm-quadruped")
+from spinalcpg.bodies.registry import ROBOTS, Robot, get_robot, robot_names
+
+if TYPE_CHECKING:
+    from spinalcpg.bodies.base import BodyState, MujocoBody
+
+
+def make_profile(robot: str, profile: dict | None = None):
+    """The profile dataclass of ``robot`` from a dict of its fields (its defaults for None).
+
+    Raises:
+        ValueError: for an unknown robot, an unknown field, or a bad value (naming it).
+    """
+    profile_type = get_robot(robot).profile_type
+    if profile is None:
+        return profile_type()
+    if not isinstance(profile, dict):
+        raise ValueError(f"the {robot} body profile must be a dict of fields, got {profile!r}")
+    try:
+        return profile_type(**profile)
+    except TypeError as exc:
+        raise ValueError(f"bad {robot} body profile {profile!r}: {exc}") from None
 
 
 def make_body(robot: str, profile: dict | None = None, **kwargs) -> MujocoBody:
-    """Construct the body adapter named ``robot`` (see :data:`ROBOTS`).
+    """Construct the body adapter of the registered robot ``robot``.
 
     Args:
-        robot: ``"go2"`` or ``"dm-quadruped"``.
+        robot: a registered name (:func:`robot_names`: ``go2``, ``dm-quadruped``, ...).
         profile: the adapter's profile fields as a dict (e.g. the ``body_profile``
             a shipped or evolved cpg_config.json carries); the profile's defaults if None.
-        **kwargs: further arguments of the adapter's constructor.
+        **kwargs: further arguments of the adapter's constructor (``model=`` a compiled
+            scene, see :mod:`spinalcpg.scenes`).
 
     Raises:
         ValueError: for an unknown robot name or a bad profile field.
     """
-    if robot == "go2":
-        from spinalcpg.bodies.go2 import Go2Body as body_class
-        from spinalcpg.bodies.go2 import Go2Profile as profile_class
-    elif robot == "dm-quadruped":
-        from spinalcpg.bodies.dm_quadruped import DmQuadrupedBody as body_class
-        from spinalcpg.bodies.dm_quadruped import DmQuadrupedProfile as profile_class
-    else:
-        raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
-    if profile is not None:
-        try:
-            kwargs["profile"] = profile_class(**profile)
-        except TypeError as exc:
-            raise ValueError(f"bad {robot} body profile {profile!r}: {exc}") from None
-    return body_class(**kwargs)
+    return get_robot(robot).body_type(profile=make_profile(robot, profile), **kwargs)
 
 
-__all__ = ["ROBOTS", "BodyState", "MujocoBody", "make_body"]
+def __getattr__(name: str):
+    # BodyState and MujocoBody import MuJoCo: only when asked for, so that reading the registry stays light.
+    if name in ("BodyState", "MujocoBody"):
+        from spinalcpg.bodies import base
+
+        return getattr(base, name)
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")
+
+
+__all__ = ["ROBOTS", "BodyState", "MujocoBody", "Robot", "get_robot", "make_body", "make_profile", "robot_names"]

@@ -13,29 +13,44 @@ Subclasses set the class attributes below, the affine command-to-control map
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import mujoco
 import numpy as np
 
-from spinalcpg.conventions import LEGS, up_z_from_quaternion, yaw_from_quaternion
+from spinalcpg.conventions import LEGS, roll_pitch_from_quaternion, up_z_from_quaternion, yaw_from_quaternion
 
 
 @dataclass(frozen=True)
 class BodyState:
-    """A snapshot of the robot in world coordinates.
+    """A snapshot of the robot: what its sensors measure, and where it is in the world.
+
+    What a real robot senses (the control stages read these):
 
     Attributes:
         time: simulated time since reset (s).
-        position: trunk position ``(x, y, z)`` (m).
-        yaw: heading about +z (rad, counter-clockwise positive, (-pi, pi]).
-        up_z: z component of the trunk's up axis (1 upright, < 0.3 fallen).
-        height: trunk height above the floor (m).
-        linear_velocity: trunk velocity ``(vx, vy, vz)`` in the world frame (m/s).
-        yaw_rate: angular velocity about world +z (rad/s; negative = turning right).
         joint_positions: actuated joint angles in command layout (rad).
         joint_velocities: the same joints' velocities (rad/s).
-        foot_contacts: per leg (FL, FR, RL, RR), whether the foot touches the floor.
+        roll: trunk roll (rad, + right side down), from the IMU's attitude
+            (:func:`~spinalcpg.conventions.roll_pitch_from_quaternion`).
+        pitch: trunk pitch (rad, + nose down).
+        up_z: z component of the trunk's up axis (1 upright, < 0.3 fallen).
+        angular_velocity: the trunk's angular velocity in its own frame
+            ``(roll rate, pitch rate, yaw rate)`` (rad/s), as a gyroscope gives it.
+        yaw_rate: angular velocity about world +z (rad/s; negative = turning right).
+        foot_contacts: per leg (FL, FR, RL, RR), whether the foot touches the ground.
+        foot_forces: per leg, the normal force of the ground on the foot (N, >= 0).
+
+    (A state made by hand, e.g. in a test, may leave the last four at rest: no force, level, still.)
+
+    Where it is (for tasks, metrics and the fall test, not for reflexes):
+
+    Attributes:
+        position: trunk position ``(x, y, z)`` (m, world).
+        yaw: heading about +z (rad, counter-clockwise positive, (-pi, pi]).
+        height: trunk height above the ground beneath it (m; the terrain's, see
+            :meth:`MujocoBody.set_ground`).
+        linear_velocity: trunk velocity ``(vx, vy, vz)`` in the world frame (m/s).
     """
 
     time: float
@@ -48,6 +63,10 @@ class BodyState:
     joint_positions: np.ndarray
     joint_velocities: np.ndarray
     foot_contacts: np.ndarray
+    foot_forces: np.ndarray = field(default_factory=lambda: np.zeros(len(LEGS)))
+    roll: float = 0.0
+    pitch: float = 0.0
+    angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
 class MujocoBody:
@@ -105,21 +124,25 @@ class MujocoBody:
         # Lookups for foot_contacts: the floor (world) geoms, and the leg of each foot geom.
         self._floor_geoms = frozenset(np.flatnonzero(m.geom_bodyid == 0).tolist())
         self._foot_leg = {int(g): leg for leg, g in enumerate(self._foot_ids)}
+        self._contact_force = np.empty(6)
+        self.ground_height = flat_ground  # a scene's terrain replaces it (set_ground)
         self.mass = float(m.body_subtreemass[self._trunk_id])
         self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
         self._bind_views()
         self._work = np.zeros((self.n_substeps, m.nu))  # sum of the above since reset
         self.reset()
-        self.standing_height = float(self.data.xpos[self._trunk_id, 2])
+        self.standing_height = self.state().height
 
     #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
-    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows")
+    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_trunk_xmat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity",
+              "_power_rows")
 
     def _bind_views(self) -> None:
         """Views into MjData stay valid across mj_step; made once, they cost nothing per step."""
         self._power_rows = list(self._power)
         d = self.data
         self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
+        self._trunk_xmat = d.xmat[self._trunk_id].reshape(3, 3)
         self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = d.ctrl
         self._force, self._velocity = d.actuator_force, d.actuator_velocity
@@ -132,6 +155,14 @@ class MujocoBody:
         self._bind_views()
 
     # -- the interface ----------------------------------------------------------------
+    def set_ground(self, ground_height) -> None:
+        """Use ``ground_height(x, y) -> z`` (m, world) as the ground under the trunk (a scene's
+        terrain); :attr:`BodyState.height` is measured from it. The start is on flat ground at
+        height 0, so :attr:`standing_height` stays as measured."""
+        if not callable(ground_height):
+            raise ValueError(f"ground_height must be a function (x, y) -> z, got {ground_height!r}")
+        self.ground_height = ground_height
+
     def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0) -> BodyState:
         """Put the robot in its standing pose, optionally perturbed.
 
@@ -189,29 +220,42 @@ class MujocoBody:
         vel = np.empty(6)
         mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, self._trunk_id, vel, 0)
         position = self._trunk_xpos.copy()
+        x, y, z = position.tolist()
+        roll, pitch = roll_pitch_from_quaternion(quat)
+        forces = self.foot_forces()
         return BodyState(
             time=d.time,
             position=position,
             yaw=yaw_from_quaternion(quat),
             up_z=up_z_from_quaternion(quat),
-            height=float(position[2]),
+            height=z - self.ground_height(x, y),
             linear_velocity=vel[3:],
             yaw_rate=float(vel[2]),
             joint_positions=self._qpos[self._qpos_adr],  # fancy indexing: copies
             joint_velocities=self._qvel[self._qvel_adr],
-            foot_contacts=self.foot_contacts(),
+            foot_contacts=forces > 0.0,
+            foot_forces=forces,
+            roll=roll,
+            pitch=pitch,
+            angular_velocity=vel[:3] @ self._trunk_xmat,  # world -> trunk frame: R^T w
         )
 
     def foot_contacts(self) -> np.ndarray:
-        """Per leg (FL, FR, RL, RR): True where the foot geom touches a floor geom."""
-        out = np.zeros(len(LEGS), dtype=bool)
-        n = self.data.ncon
+        """Per leg (FL, FR, RL, RR): True where the foot geom touches the ground."""
+        return self.foot_forces() > 0.0
+
+    def foot_forces(self) -> np.ndarray:
+        """Per leg (FL, FR, RL, RR): the ground's normal force on the foot (N), summed over contacts."""
+        out = np.zeros(len(LEGS))
+        d = self.data
+        n = d.ncon
         if n:  # a handful of contacts: a loop over them beats array bookkeeping
-            floor, foot_leg = self._floor_geoms, self._foot_leg
-            for a, b in self.data.contact.geom[:n].tolist():
+            floor, foot_leg, wrench = self._floor_geoms, self._foot_leg, self._contact_force
+            for i, (a, b) in enumerate(d.contact.geom[:n].tolist()):
                 leg = foot_leg.get(b) if a in floor else foot_leg.get(a) if b in floor else None
                 if leg is not None:
-                    out[leg] = True
+                    mujoco.mj_contactForce(self.model, d, i, wrench)
+                    out[leg] += max(wrench[0], 1e-9)  # touching counts, even at zero force
         return out
 
     # -- for subclasses ---------------------------------------------------------------
@@ -233,6 +277,11 @@ class MujocoBody:
         # MuJoCo clamps ctrl to each actuator's ctrlrange itself.
         np.dot(self._mix, command, out=self._ctrl)
         self._ctrl += self._bias
+
+
+def flat_ground(x: float, y: float) -> float:  # noqa: ARG001 -- the same everywhere
+    """The ground height of a flat floor: 0 m everywhere."""
+    return 0.0
 
 
 def _name_to_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:

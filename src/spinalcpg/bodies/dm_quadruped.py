@@ -64,9 +64,9 @@ State
 Loading
     The XML and its ``common/`` assets are read straight from the installed
     ``dm-control`` package's files and edited like dm_control's
-    ``quadruped.make_model`` (rangefinders and the terrain height field geom
-    removed; walls, ball and target kept only with ``with_ball``), then compiled
-    with ``mujoco.MjModel.from_xml_string``. Nothing under ``dm_control`` is
+    ``quadruped.make_model`` (rangefinders, the terrain height field geom, the
+    arena's walls, ball and target removed: :mod:`spinalcpg.scenes` adds terrain
+    and a ball to every robot alike), then parsed with ``mujoco.MjSpec.from_string``. Nothing under ``dm_control`` is
     imported: importing ``dm_control.suite`` initialises an OpenGL (GLFW) renderer,
     which warns or fails without a display.
 """
@@ -81,7 +81,7 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, parse_ball_xy
+from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
 
 #: Physics timestep of dm_control's quadruped (s).
@@ -100,12 +100,8 @@ _SIGNS = np.array(
 )
 #: Actuator control ranges of the model, per channel (yaw, lift, extend).
 _CTRLRANGE = {"yaw": (-1.0, 1.0), "lift": (-1.0, 1.1), "extend": (-0.8, 0.8)}
-#: Where the ball rests at reset with ``with_ball`` (m, world x and y): 3 m straight ahead.
-BALL_START_XY: tuple[float, float] = (3.0, 0.0)
-#: The ball's radius in the model (m).
-BALL_RADIUS: float = 0.15
-_WALLS = ("wall_px", "wall_py", "wall_nx", "wall_ny")
-_COMMON_ASSETS = ("materials.xml", "skybox.xml", "visual.xml")
+_ARENA_ONLY = (("geom", "wall_px"), ("geom", "wall_py"), ("geom", "wall_nx"), ("geom", "wall_ny"),
+               ("body", "ball"), ("site", "target"), ("geom", "terrain"))
 
 
 @dataclass(frozen=True)
@@ -210,15 +206,9 @@ def _suite_dir() -> str:
     return os.path.join(list(spec.submodule_search_locations)[0], "suite")
 
 
-def dm_quadruped_xml(with_ball: bool = False) -> tuple[str, dict[str, bytes]]:
-    """The quadruped's MJCF (edited like ``quadruped.make_model``) and its assets.
-
-    Args:
-        with_ball: keep the arena's walls, ball and target (``walls_and_ball``).
-
-    Returns:
-        ``(xml, assets)`` for ``mujoco.MjModel.from_xml_string``.
-    """
+def dm_quadruped_xml() -> str:
+    """The quadruped's MJCF, edited like ``quadruped.make_model`` (see the module doc), with its
+    ``common/`` includes (skybox, visual, materials) inlined."""
     suite = _suite_dir()
     root = ET.parse(os.path.join(suite, "quadruped.xml")).getroot()
 
@@ -230,27 +220,24 @@ def dm_quadruped_xml(with_ball: bool = False) -> tuple[str, dict[str, bytes]]:
                     return
         raise RuntimeError(f"quadruped.xml has no <{tag} name={name!r}>")
 
-    if not with_ball:
-        for wall in _WALLS:
-            remove("geom", wall)
-        remove("body", "ball")
-        remove("site", "target")
-    remove("geom", "terrain")
+    for tag, name in _ARENA_ONLY:
+        remove(tag, name)
     for sensors in root.iter("sensor"):
         for sensor in list(sensors):
             if sensor.tag == "rangefinder":
                 sensors.remove(sensor)
-    assets = {}
-    for name in _COMMON_ASSETS:
-        with open(os.path.join(suite, "common", name), "rb") as fh:
-            assets[f"./common/{name}"] = fh.read()
-    return ET.tostring(root, encoding="unicode"), assets
+    for include in [c for c in root if c.tag == "include"]:  # inline ./common/*.xml in place
+        position = list(root).index(include)
+        root.remove(include)
+        included = ET.parse(os.path.join(suite, include.get("file"))).getroot()
+        for offset, child in enumerate(included):
+            root.insert(position + offset, child)
+    return ET.tostring(root, encoding="unicode")
 
 
-def load_dm_quadruped_model(with_ball: bool = False) -> mujoco.MjModel:
-    """Compile dm_control's quadruped (flat floor, no rangefinders; see :func:`dm_quadruped_xml`)."""
-    xml, assets = dm_quadruped_xml(with_ball)
-    return mujoco.MjModel.from_xml_string(xml, assets)
+def dm_quadruped_spec() -> mujoco.MjSpec:
+    """dm_control's quadruped on its flat floor (no rangefinders; see :func:`dm_quadruped_xml`), as a fresh spec."""
+    return mujoco.MjSpec.from_string(dm_quadruped_xml())
 
 
 class DmQuadrupedBody(MujocoBody):
@@ -258,10 +245,9 @@ class DmQuadrupedBody(MujocoBody):
 
     Args:
         profile: control settings (see :class:`DmQuadrupedProfile`).
-        with_ball: include the arena's walls (at +-15.7 m), target and ball (free body
-            ``ball``, qpos at :attr:`ball_qpos_adr`). The trunk's free joint stays ``qpos[0:7]``.
-        ball_xy: where the ball rests at every reset with ``with_ball`` (m, world x, y);
-            default :data:`BALL_START_XY`, 3 m straight ahead.
+        model: a compiled model to use, e.g. a scene of :mod:`spinalcpg.scenes` (the
+            trunk's free joint must stay ``qpos[0:7]``); :func:`dm_quadruped_spec`
+            compiled when None.
 
     The standing pose is computed once here: the model's ``qpos0`` (legs straight
     out, torso 0.57 m up) is dropped onto the floor with the neutral controls held
@@ -282,15 +268,14 @@ class DmQuadrupedBody(MujocoBody):
     def __init__(
         self,
         profile: DmQuadrupedProfile = DmQuadrupedProfile(),
-        with_ball: bool = False,
-        ball_xy: tuple[float, float] = BALL_START_XY,
+        model: mujoco.MjModel | None = None,
     ) -> None:
         if not isinstance(profile, DmQuadrupedProfile):
             raise ValueError(f"profile must be a DmQuadrupedProfile, got {type(profile).__name__}")
-        self.ball_xy = parse_ball_xy(ball_xy)
+        if model is not None and not isinstance(model, mujoco.MjModel):
+            raise ValueError(f"model must be a mujoco.MjModel, got {type(model).__name__}")
         self.profile = profile
-        self.with_ball = bool(with_ball)
-        self.model = load_dm_quadruped_model(self.with_ball)
+        self.model = dm_quadruped_spec().compile() if model is None else model
         self.control_dt = profile.control_dt
         m = self.model
 
@@ -321,12 +306,6 @@ class DmQuadrupedBody(MujocoBody):
         self._mix = mix
         self._bias = np.empty(m.nu)
         self._bias[self._act_idx] = bias.ravel()
-
-        #: qpos address of the ball's free joint (x, y, z, quaternion), or None without it.
-        self.ball_qpos_adr: int | None = None
-        if self.with_ball:
-            jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, "ball_root")
-            self.ball_qpos_adr = int(m.jnt_qposadr[jid])
         self._settled_qpos = self._settle()
         self._finish_init()
 
@@ -345,8 +324,6 @@ class DmQuadrupedBody(MujocoBody):
         d = mujoco.MjData(m)
         d.ctrl[:] = self._bias
         d.act[:] = self._bias
-        if self.with_ball:  # the XML drops it from 3 m onto the trunk; rest it ahead instead
-            d.qpos[self.ball_qpos_adr : self.ball_qpos_adr + 3] = (*self.ball_xy, BALL_RADIUS)
         for _ in range(int(round(seconds / m.opt.timestep))):
             mujoco.mj_step(m, d)
         qpos = d.qpos.copy()

@@ -125,8 +125,8 @@ class Go2Profile:
         object.__setattr__(self, "control_dt", dt)
 
 
-def load_go2_model() -> mujoco.MjModel:
-    """Compile the menagerie Go2's default scene.
+def go2_spec() -> mujoco.MjSpec:
+    """The menagerie Go2's default scene (the robot on a flat floor) as a fresh ``mujoco.MjSpec``.
 
     Raises:
         RuntimeError: if ``mujoco_menagerie`` is missing or cannot produce the model
@@ -135,10 +135,10 @@ def load_go2_model() -> mujoco.MjModel:
     try:
         import mujoco_menagerie
 
-        return mujoco_menagerie.load("unitree_go2")
+        return mujoco_menagerie.get("unitree_go2").spec()
     except Exception as exc:  # noqa: BLE001 -- any failure means the same thing to the user
         raise RuntimeError(
-            "the Unitree Go2 model could not be loaded via mujoco_menagerie.load('unitree_go2'): "
+            "the Unitree Go2 model could not be loaded via mujoco_menagerie.get('unitree_go2').spec(): "
             f"{type(exc).__name__}: {exc}. Install mujoco-menagerie with network access, or set "
             "MENAGERIE_ROOT to a folder that contains unitree_go2/ (an offline copy of the menagerie)."
         ) from exc
@@ -149,8 +149,8 @@ class Go2Body(MujocoBody):
 
     Args:
         profile: PD gains, control period and joint scales (:class:`Go2Profile`).
-        model: a compiled Go2 model to use (it is copied, then modified); loaded
-            with ``mujoco_menagerie.load("unitree_go2")`` when None.
+        model: a compiled Go2 model to use (it is copied, then modified), e.g. a scene
+            of :mod:`spinalcpg.scenes`; :func:`go2_spec` compiled when None.
 
     Raises:
         RuntimeError: if the model cannot be loaded (message names MENAGERIE_ROOT).
@@ -167,7 +167,7 @@ class Go2Body(MujocoBody):
     def __init__(self, profile: Go2Profile = Go2Profile(), model: mujoco.MjModel | None = None):
         if not isinstance(profile, Go2Profile):
             raise ValueError(f"profile must be a Go2Profile, got {type(profile).__name__}")
-        m = load_go2_model() if model is None else _copy_model(model)
+        m = go2_spec().compile() if model is None else _copy_model(model)
         self.profile = profile
         self.model = m
         self.control_dt = profile.control_dt

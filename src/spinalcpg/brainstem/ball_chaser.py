@@ -87,7 +87,7 @@ class BallChaser:
 
     Args:
         ball_position: returns the ball's centre ``(x, y, ...)`` now (m, world),
-            e.g. :meth:`spinalcpg.scenes.ball.BallScene.ball_position`.
+            e.g. :meth:`spinalcpg.scenes.builder.BallScene.ball_position`.
         ball_radius_m: the ball's radius (m), >= 0.
         gains: heading PID gains (:class:`HeadingGains`).
         brake: :class:`BallBrake`, or None to walk at full amplitude (``--no-brake``).

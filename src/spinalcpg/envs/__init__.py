@@ -1,31 +1,32 @@
 """Gymnasium environments: the agent is the actor behind the competence gate.
 
-Importing this package registers (see :mod:`spinalcpg.envs.locomotion`):
+``import spinalcpg`` registers one id per registered robot
+(:attr:`spinalcpg.bodies.registry.Robot.env_id`), each
+:class:`~spinalcpg.envs.locomotion.SpinalCPGEnv` with ``max_episode_steps``
+:data:`MAX_EPISODE_STEPS` (1000 control steps, 10 s at 100 Hz):
 
-=========================== ============== ==================
-id                          robot          max_episode_steps
-=========================== ============== ==================
-``spinalcpg/Go2-v0``        ``go2``        1000 (10 s)
-``spinalcpg/DmQuadruped-v0`` ``dm-quadruped`` 1000
-=========================== ============== ==================
+=========================== ==============
+id                          robot
+=========================== ==============
+``spinalcpg/Go2-v0``        ``go2``
+``spinalcpg/DmQuadruped-v0`` ``dm-quadruped``
+=========================== ==============
 
-``gymnasium.make("spinalcpg.envs:spinalcpg/Go2-v0")`` imports and makes in one call.
+``gymnasium.register_envs(spinalcpg)`` (a no-op that names the import) then
+``gymnasium.make("spinalcpg/Go2-v0")``.
 """
 
 from __future__ import annotations
 
-import gymnasium as gym
+from spinalcpg.envs.registration import MAX_EPISODE_STEPS, register_envs
 
-from spinalcpg.envs.locomotion import SpinalCPGEnv
+__all__ = ["MAX_EPISODE_STEPS", "SpinalCPGEnv", "register_envs"]
 
-#: Registered id -> robot.
-ENV_IDS: dict[str, str] = {"spinalcpg/Go2-v0": "go2", "spinalcpg/DmQuadruped-v0": "dm-quadruped"}
-#: Episode length of the registered environments (control steps).
-MAX_EPISODE_STEPS = 1000
 
-for _env_id, _robot in ENV_IDS.items():
-    if _env_id not in gym.registry:
-        gym.register(id=_env_id, entry_point="spinalcpg.envs.locomotion:SpinalCPGEnv",
-                     kwargs={"robot": _robot}, max_episode_steps=MAX_EPISODE_STEPS)
+def __getattr__(name: str):
+    # SpinalCPGEnv imports Gymnasium and MuJoCo: only when asked for, so that registering the ids stays light.
+    if name == "SpinalCPGEnv":
+        from spinalcpg.envs.locomotion import SpinalCPGEnv
 
-__all__ = ["ENV_IDS", "MAX_EPISODE_STEPS", "SpinalCPGEnv"]
+        return SpinalCPGEnv
+    raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

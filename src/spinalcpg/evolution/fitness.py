@@ -19,6 +19,7 @@ arguments give the same scores on any backend and in any process.
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import functools
 import math
@@ -26,7 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spinalcpg.bodies import make_body
+from spinalcpg.bodies import get_robot, make_body
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.evolution.genome import Genome
 from spinalcpg.sim.rollout import run_rollout
@@ -81,7 +82,7 @@ class RolloutTask:
     """What every rollout of a run shares (picklable, sent to the workers).
 
     Attributes:
-        robot: body name (``go2``, ``dm-quadruped``).
+        robot: a registered robot name (:mod:`spinalcpg.bodies.registry`).
         genome: the genome (holds the base config and profile).
         seconds: rollout length (s), > 0.
         perturbation: start perturbation scale 0..1 (``MujocoBody.reset``).
@@ -134,14 +135,10 @@ def mean_metrics(runs: list[dict | None]) -> dict | None:
 
 
 def _make_body(robot: str, profile: dict):
-    """The body with ``profile``; the Go2's model is compiled once per process and copied."""
-    if robot == "go2":
-        return make_body(robot, profile=profile, model=_go2_model())
-    return make_body(robot, profile=profile)
+    """The body with ``profile``; the robot's model is compiled once per process (and copied per body)."""
+    return make_body(robot, profile=profile, model=copy.deepcopy(_flat_model(robot)))
 
 
-@functools.lru_cache(maxsize=1)
-def _go2_model():
-    from spinalcpg.bodies.go2 import load_go2_model
-
-    return load_go2_model()
+@functools.cache
+def _flat_model(robot: str):
+    return get_robot(robot).model_spec().compile()

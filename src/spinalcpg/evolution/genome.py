@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spinalcpg.bodies.registry import get_robot
 from spinalcpg.conventions import LEGS
 from spinalcpg.cpg.config import SpinalCPGConfig
 
@@ -86,32 +87,10 @@ OFFSET_GENES: tuple[Gene, ...] = tuple(
     Gene(f"offset_{leg}", -OFFSET_SHIFT_CYCLES, OFFSET_SHIFT_CYCLES, "offset") for leg in LEGS[1:]
 )
 
-#: Body-profile genes per robot: the Go2's PD gains; the dm quadruped's posture and yaw mix (its
-#: servos are fixed by its model). Combinations a profile refuses score as invalid (fitness.INVALID_SCORE).
-PROFILE_GENES: dict[str, tuple[Gene, ...]] = {
-    "go2": (
-        Gene("kp", 20.0, 200.0, "profile"),
-        Gene("kd", 0.2, 6.0, "profile"),
-    ),
-    "dm-quadruped": (
-        Gene("yaw_neutral", -0.3, 0.0, "profile"),
-        Gene("yaw_scale", 0.2, 0.7, "profile"),
-        Gene("extend_yaw", 0.0, 0.6, "profile"),
-        Gene("lift_neutral", 0.0, 0.12, "profile"),
-    ),
-}
-
-#: Joint-scale genes per robot (``--joint-scales``).
-SCALE_GENES: dict[str, tuple[Gene, ...]] = {
-    "go2": (
-        Gene("joint_scale", 0.3, 1.0, "profile", 1),
-        Gene("joint_scale", 0.3, 1.0, "profile", 2),
-    ),
-    "dm-quadruped": (
-        Gene("lift_scale", 0.5, 1.0, "profile"),
-        Gene("extend_scale", 0.3, 0.79, "profile"),
-    ),
-}
+def robot_genes(specs) -> tuple[Gene, ...]:
+    """Profile genes from a registry entry's plain ``(field, low, high[, index])`` tuples
+    (``Robot.profile_genes``, ``Robot.scale_genes``)."""
+    return tuple(Gene(name, low, high, "profile", *index) for name, low, high, *index in specs)
 
 
 @dataclass(frozen=True)
@@ -192,14 +171,18 @@ class Genome:
 
 def make_genome(robot: str, base_config: SpinalCPGConfig, base_profile: dict, *,
                 profile_genes: bool = True, joint_scales: bool = False, offsets: bool = False) -> Genome:
-    """The genome for ``robot``: the CPG genes, plus optional profile, joint-scale and offset genes."""
-    if robot not in PROFILE_GENES:
-        raise ValueError(f"robot must be one of {sorted(PROFILE_GENES)}, got {robot!r}")
+    """The genome for ``robot``: the CPG genes, plus optional profile, joint-scale and offset genes.
+
+    The profile genes are the registered robot's (:attr:`spinalcpg.bodies.registry.Robot.profile_genes`:
+    e.g. the Go2's PD gains, the dm quadruped's posture and yaw mix; its ``scale_genes`` with
+    ``joint_scales``). Combinations a profile refuses score as invalid (fitness.INVALID_SCORE).
+    """
+    entry = get_robot(robot)
     genes = CPG_GENES
     if profile_genes:
-        genes += PROFILE_GENES[robot]
+        genes += robot_genes(entry.profile_genes)
     if joint_scales:
-        genes += SCALE_GENES[robot]
+        genes += robot_genes(entry.scale_genes)
     if offsets:
         genes += OFFSET_GENES
     return Genome(genes, base_config, base_profile)

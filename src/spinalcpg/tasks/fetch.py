@@ -1,7 +1,7 @@
 """Fetch: the robot walks to a ball with the ball chaser; what it measured.
 
 A fetch run is one :func:`~spinalcpg.sim.rollout.run_rollout` of
-``seconds`` (default 30) in a ball scene (:mod:`spinalcpg.scenes.ball`),
+``seconds`` (default 30) in a ball scene (:mod:`spinalcpg.scenes.builder`),
 the robot starting at the origin facing +x, driven by a
 :class:`~spinalcpg.brainstem.ball_chaser.BallChaser`. It runs the whole time
 (the chaser keeps braking by the ball), so the push counts what happened after
@@ -31,7 +31,7 @@ from spinalcpg.brainstem.ball_chaser import DEFAULT_BRAKE, BallBrake, BallChaser
 from spinalcpg.brainstem.heading import DEFAULT_GAINS, HeadingGains
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.network import SpinalCPG
-from spinalcpg.scenes.ball import BallScene, make_ball_scene
+from spinalcpg.scenes.builder import BallScene, make_ball_scene
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
 

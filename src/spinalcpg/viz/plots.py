@@ -18,6 +18,7 @@ import os
 import numpy as np
 from matplotlib.figure import Figure
 
+from spinalcpg.bodies.registry import get_robot
 from spinalcpg.conventions import LEGS, TENDON_CHANNELS, joint_names
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.viz.gait_diagram import draw_gait_diagram
@@ -36,8 +37,6 @@ LEG_COLORS: tuple[str, ...] = ("tab:blue", "tab:orange", "tab:green", "tab:red")
 PHASE_LINE_STYLES: tuple[dict, ...] = (
     {"lw": 3.5, "alpha": 0.6}, {"lw": 3.5, "alpha": 0.6}, {"lw": 1.5, "ls": "--"}, {"lw": 1.5, "ls": "--"},
 )
-#: Robots whose commands are tendon channels (the others: joint angles).
-TENDON_ROBOTS: tuple[str, ...] = ("dm-quadruped",)
 
 #: Panel titles, in drawing order (the tests look for them).
 PANEL_TITLES: dict[str, str] = {
@@ -139,7 +138,8 @@ def _command_labels(robot: str, n_commands: int) -> list[str]:
     per_leg = n_commands // len(LEGS)
     if per_leg * len(LEGS) != n_commands:
         return [f"command {i}" for i in range(n_commands)]
-    names = TENDON_CHANNELS if robot in TENDON_ROBOTS else joint_names(per_leg)
+    tendons = get_robot(robot).body_type.layout == "tendons"
+    names = TENDON_CHANNELS if tendons else joint_names(per_leg)
     return [f"{leg} {name}" for leg in LEGS for name in names]
 
 

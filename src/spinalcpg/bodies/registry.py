@@ -1,0 +1,105 @@
+"""The robot registry: the one place that names the robots.
+
+Adding a robot is one module in :mod:`spinalcpg.bodies` (its adapter, profile and
+model loader) plus one :class:`Robot` entry in :data:`ROBOTS` below. Everything
+else (the CLI's ``--robot``, the scenes, evolution's genes, the plots, the
+Gymnasium ids, the shipped presets ``presets/data/<name>_<gait>.json``) reads it
+from here. Entries name their module and classes as strings, so reading the
+registry imports neither MuJoCo nor the robot models.
+"""
+
+from __future__ import annotations
+
+import importlib
+from dataclasses import dataclass
+
+#: An evolution gene as plain numbers: ``(profile field, low, high)`` or
+#: ``(profile field, low, high, index)`` for one element of a per-joint field.
+GeneSpec = tuple
+
+
+@dataclass(frozen=True)
+class Robot:
+    """One registered robot.
+
+    Attributes:
+        name: the robot's name on the command line and in file names (``go2``).
+        title: a one-line description for help texts.
+        module: the adapter's module (``spinalcpg.bodies.go2``).
+        body_class: the adapter class in ``module`` (a :class:`~spinalcpg.bodies.base.MujocoBody`).
+        profile_class: its profile dataclass in ``module`` (PD gains, scales, control period).
+        spec_function: the function in ``module`` returning the robot's ``mujoco.MjSpec``
+            on its own flat floor (the scenes add terrain and a ball to it).
+        env_id: its Gymnasium id (registered by ``import spinalcpg``).
+        profile_genes: profile fields that evolution searches by default.
+        scale_genes: joint-scale fields that ``evolve --joint-scales`` adds.
+    """
+
+    name: str
+    title: str
+    module: str
+    body_class: str
+    profile_class: str
+    spec_function: str
+    env_id: str
+    profile_genes: tuple[GeneSpec, ...] = ()
+    scale_genes: tuple[GeneSpec, ...] = ()
+
+    def _attr(self, name: str):
+        return getattr(importlib.import_module(self.module), name)
+
+    @property
+    def body_type(self) -> type:
+        """The adapter class (imports its module)."""
+        return self._attr(self.body_class)
+
+    @property
+    def profile_type(self) -> type:
+        """The profile dataclass (imports its module)."""
+        return self._attr(self.profile_class)
+
+    def model_spec(self):
+        """A fresh ``mujoco.MjSpec`` of the robot on its flat floor (imports its module)."""
+        return self._attr(self.spec_function)()
+
+
+ROBOTS: dict[str, Robot] = {
+    entry.name: entry
+    for entry in (
+        Robot(
+            name="go2",
+            title="Unitree Go2 (MuJoCo Menagerie), 3 joints per leg, torque motors as PD servos",
+            module="spinalcpg.bodies.go2", body_class="Go2Body", profile_class="Go2Profile",
+            spec_function="go2_spec", env_id="spinalcpg/Go2-v0",
+            profile_genes=(("kp", 20.0, 200.0), ("kd", 0.2, 6.0)),
+            scale_genes=(("joint_scale", 0.3, 1.0, 1), ("joint_scale", 0.3, 1.0, 2)),
+        ),
+        Robot(
+            name="dm-quadruped",
+            title="dm_control suite quadruped, tendons [yaw, lift, extend] per leg, position servos",
+            module="spinalcpg.bodies.dm_quadruped", body_class="DmQuadrupedBody",
+            profile_class="DmQuadrupedProfile", spec_function="dm_quadruped_spec",
+            env_id="spinalcpg/DmQuadruped-v0",
+            profile_genes=(("yaw_neutral", -0.3, 0.0), ("yaw_scale", 0.2, 0.7), ("extend_yaw", 0.0, 0.6),
+                           ("lift_neutral", 0.0, 0.12)),
+            scale_genes=(("lift_scale", 0.5, 1.0), ("extend_scale", 0.3, 0.79)),
+        ),
+    )
+}
+
+
+def robot_names() -> tuple[str, ...]:
+    """The registered robot names, in registration order."""
+    return tuple(ROBOTS)
+
+
+def get_robot(name: str) -> Robot:
+    """The registry entry of ``name``.
+
+    Raises:
+        ValueError: naming the robot and the registered ones when ``name`` is not registered.
+    """
+    try:
+        return ROBOTS[name]
+    except (KeyError, TypeError):
+        raise ValueError(f"robot must be one of {list(ROBOTS)}, got {name!r}") from None
