@@ -54,6 +54,8 @@ steps, 10 s at both robots' default 100 Hz control).
 * ``fall_penalty``: reward subtracted on a fall (>= 0); default 10.
 * ``gait``, ``config_path``: the CPG configuration (see ``spinalcpg walk``);
   default the shipped trot.
+* ``reflexes``: extra stages of the control loop (:mod:`spinalcpg.reflexes`),
+  placed around the CPG as in rollouts; default none.
 
 ## Info
 ``competence``, ``cpg_weight``, ``forward_speed_mps``, ``falls`` (this actor
@@ -64,6 +66,7 @@ command of the next step, which the observation holds too).
 from __future__ import annotations
 
 import math
+from collections.abc import Sequence
 
 import gymnasium as gym
 import numpy as np
@@ -76,7 +79,7 @@ from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, Actor
 from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
 from spinalcpg.presets import build
 from spinalcpg.sim.calibration import cpg_only_speed
-from spinalcpg.sim.loop import ControlLoop, standard_stages
+from spinalcpg.sim.loop import ControlLoop, Stage, standard_stages
 
 #: Reward subtracted on the step that falls (default).
 FALL_PENALTY = 10.0
@@ -99,7 +102,7 @@ class SpinalCPGEnv(gym.Env):
 
     def __init__(self, robot: str = "go2", target_speed_mps: float | None = None, perturbation: float = 0.5,
                  upright_weight: float = UPRIGHT_WEIGHT, fall_penalty: float = FALL_PENALTY,
-                 gait: str | None = None, config_path: str | None = None):
+                 gait: str | None = None, config_path: str | None = None, reflexes: Sequence[Stage] = ()):
         self.body, self.cpg, _ = build(robot, gait, config_path)
         if not (isinstance(perturbation, (int, float)) and 0.0 <= perturbation <= 1.0):
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
@@ -111,8 +114,8 @@ class SpinalCPGEnv(gym.Env):
         self.gate = ActorGate(CompetenceEstimator(target_speed_mps, self.body.control_dt))
         self.target_speed_mps = self.gate.estimator.target_speed_mps
         self._action_gate = ActionGate(self.gate)
-        self.loop = ControlLoop(self.body, [*standard_stages(self.body, self.cpg, HeadingController()),
-                                            self._action_gate])
+        stages = standard_stages(self.body, self.cpg, HeadingController(), reflexes)
+        self.loop = ControlLoop(self.body, [*stages, self._action_gate])
         n = self.body.n_commands
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (observation_size(n),), dtype=np.float32)

@@ -15,7 +15,7 @@ height above the ground beneath it (and the fall test works on any terrain).
   sphere rolls on for ever after any touch).
 * friction: the sliding friction of the ground (floor and terrain); the ground's
   geoms get contact priority, so a foot meets exactly this coefficient.
-* payload: a box of ``payload_kg`` fixed at the trunk's centre of mass.
+* payload: a box of ``payload_kg`` welded to the trunk at its centre of mass (a child body ``payload``).
 """
 
 from __future__ import annotations
@@ -39,7 +39,9 @@ BALL_FRICTION: tuple[float, float, float] = (0.8, 0.005, 0.002)
 #: Name of the ball's body (and geom) and of its free joint.
 BALL_BODY: str = "ball"
 BALL_JOINT: str = "ball_root"
-#: Name of the payload geom on the trunk.
+#: Name of the terrain's height field and geom (dm_control's quadruped has an unused hfield "terrain").
+TERRAIN_NAME: str = "scene_terrain"
+#: Name of the payload body (welded to the trunk) and its geom.
 PAYLOAD_GEOM: str = "payload"
 #: Contact priority of the ground's geoms when a friction is set (above every robot geom's 0).
 GROUND_PRIORITY: int = 1
@@ -98,16 +100,16 @@ def scene_spec(robot: str, scene: Scene) -> tuple[mujoco.MjSpec, object]:
     floors = [g for g in spec.worldbody.geoms if g.type == mujoco.mjtGeom.mjGEOM_PLANE]
     grid = scene.terrain.grid(int(scene.terrain_seed))
     if grid is not None:
-        grid.add_to(spec, "terrain", floors)
+        grid.add_to(spec, TERRAIN_NAME, floors)
     if scene.friction is not None:
         for geom in spec.worldbody.geoms:
             geom.friction = [float(scene.friction), *list(geom.friction)[1:]]
             geom.priority = GROUND_PRIORITY
     if scene.payload_kg > 0.0:
-        trunk = spec.body(entry.body_type.trunk_body)
-        trunk.add_geom(name=PAYLOAD_GEOM, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(_PAYLOAD_HALF_SIZE_M),
-                       pos=list(trunk.ipos), mass=float(scene.payload_kg), contype=0, conaffinity=0,
-                       rgba=[0.2, 0.2, 0.8, 1.0])
+        trunk = spec.body(entry.body_type.trunk_body)  # a welded child body: the trunk's own inertia stays
+        load = trunk.add_body(name=PAYLOAD_GEOM, pos=list(trunk.ipos))
+        load.add_geom(name=PAYLOAD_GEOM, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(_PAYLOAD_HALF_SIZE_M),
+                      mass=float(scene.payload_kg), contype=0, conaffinity=0, rgba=[0.2, 0.2, 0.8, 1.0])
     if scene.ball_xy is not None:
         x, y = scene.ball_xy
         ground = grid.height_at(x, y) if grid is not None else 0.0
