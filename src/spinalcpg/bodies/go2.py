@@ -21,7 +21,8 @@ Targets are clipped to the joint ranges.
 
 PD control. The model's twelve torque motors (found by name: ``FL_hip``,
 ``FL_thigh``, ``FL_calf``, ...; the menagerie lists them FR, FL, RR, RL) are
-turned, inside this adapter's copy of the model, into MuJoCo position servos:
+turned, inside this adapter's copy of the model, into MuJoCo position servos
+(:mod:`spinalcpg.bodies.joint_pd`):
 ``gainprm[0] = kp``, ``biasprm[:3] = [0, -kp, -kd]`` (affine bias), force
 limited to the motor's original torque range (+-23.7 N m abduction and thigh,
 +-45.43 N m calf), control range = the joint range. MuJoCo therefore evaluates
@@ -40,6 +41,7 @@ import mujoco
 import numpy as np
 
 from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS
 
 #: Physics timestep of the menagerie Go2 scene (s).
@@ -178,38 +180,22 @@ class Go2Body(MujocoBody):
         self._home_key = key
 
         n = len(LEGS) * 3
-        act_ids = np.empty(n, dtype=int)
+        channels = []
         home = np.empty(n)
         gain = np.empty(n)
         for leg_i, leg in enumerate(LEGS):
             for j_i, joint in enumerate(JOINTS_3):
                 c = leg_i * 3 + j_i
                 jname = f"{leg}_{_JOINT_SUFFIX[joint]}"
-                aname = f"{leg}_{_ACTUATOR_SUFFIX[joint]}"
+                channels.append(ServoChannel(jname, profile.kp[j_i], profile.kd[j_i],
+                                             actuator=f"{leg}_{_ACTUATOR_SUFFIX[joint]}"))
                 jid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_JOINT, jname)
-                aid = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_ACTUATOR, aname)
-                if jid < 0 or aid < 0:
-                    raise ValueError(f"the Go2 model has no joint {jname!r} or actuator {aname!r}")
-                if m.actuator_trnid[aid, 0] != jid:
-                    raise ValueError(f"actuator {aname!r} does not drive joint {jname!r}")
+                if jid < 0:
+                    raise ValueError(f"the Go2 model has no joint {jname!r}")
                 side = LEG_SIDE[leg_i] if joint == "abd" else 1.0
-                act_ids[c] = aid
                 home[c] = m.key_qpos[key, m.jnt_qposadr[jid]]
                 gain[c] = side * _BASE_SIGN[joint] * profile.joint_scale[j_i]
-                kp, kd = profile.kp[j_i], profile.kd[j_i]
-                # torque motor -> position servo with the motor's torque limits
-                torque_range = m.actuator_ctrlrange[aid].copy()
-                m.actuator_forcerange[aid] = torque_range
-                m.actuator_forcelimited[aid] = 1
-                m.actuator_ctrlrange[aid] = m.jnt_range[jid]
-                m.actuator_ctrllimited[aid] = 1
-                m.actuator_gaintype[aid] = mujoco.mjtGain.mjGAIN_FIXED
-                m.actuator_gainprm[aid, :] = 0.0
-                m.actuator_gainprm[aid, 0] = kp
-                m.actuator_biastype[aid] = mujoco.mjtBias.mjBIAS_AFFINE
-                m.actuator_biasprm[aid, :] = 0.0
-                m.actuator_biasprm[aid, 1] = -kp
-                m.actuator_biasprm[aid, 2] = -kd
+        act_ids = make_position_servos(m, channels)  # torque motors -> servos with the motors' torque limits
         if sorted(act_ids.tolist()) != list(range(m.nu)):
             raise ValueError("the Go2 model's actuators do not map one-to-one onto the 12 leg joints")
         # ctrl[act_ids[c]] = home[c] + gain[c] * command[c]
