@@ -10,7 +10,9 @@ Legs
     left, front right, back right, back left); body adapters map by *name*.
 
 Joints per leg (direct-joint robots)
-    ``JOINTS_3 = ("abd", "hip", "knee")`` or ``JOINTS_4`` with ``"ankle"``.
+    ``JOINTS_3 = ("abd", "hip", "knee")`` or ``JOINTS_4`` with ``"ankle"``;
+    ``JOINTS_2 = ("hip", "knee")`` for two-joint legs (Gymnasium's Ant): no
+    abduction, ``hip`` the fore-aft swing, ``knee`` the lift (flexion) joint.
     Command signs, identical for every leg (bodies mirror left and right):
 
     * ``abd`` +: abduction, the foot moves away from the body's midline.
@@ -45,6 +47,7 @@ import numpy as np
 LEGS: tuple[str, ...] = ("FL", "FR", "RL", "RR")
 N_LEGS: int = len(LEGS)
 
+JOINTS_2: tuple[str, ...] = ("hip", "knee")
 JOINTS_3: tuple[str, ...] = ("abd", "hip", "knee")
 JOINTS_4: tuple[str, ...] = ("abd", "hip", "knee", "ankle")
 TENDON_CHANNELS: tuple[str, ...] = ("yaw", "lift", "extend")
@@ -58,16 +61,18 @@ TWO_PI: float = 2.0 * np.pi
 
 
 def joint_names(joints_per_leg: int) -> tuple[str, ...]:
-    """Return the per-leg joint names for ``joints_per_leg`` (3 or 4).
+    """Return the per-leg joint names for ``joints_per_leg`` (2, 3 or 4).
 
     Raises:
-        ValueError: if ``joints_per_leg`` is not 3 or 4.
+        ValueError: if ``joints_per_leg`` is not 2, 3 or 4.
     """
+    if joints_per_leg == 2:
+        return JOINTS_2
     if joints_per_leg == 3:
         return JOINTS_3
     if joints_per_leg == 4:
         return JOINTS_4
-    raise ValueError(f"joints_per_leg must be 3 or 4, got {joints_per_leg!r}")
+    raise ValueError(f"joints_per_leg must be 2, 3 or 4, got {joints_per_leg!r}")
 
 
 def command_index(leg: str, joint: str, joints_per_leg: int) -> int:

@@ -56,7 +56,7 @@ class MujocoBody:
     Class attributes a subclass sets:
         name: the robot's CLI name (``"go2"``, ``"dm-quadruped"``).
         layout: ``"joints"`` (``compute``) or ``"tendons"`` (``compute_tendon``).
-        joints_per_leg: 3 or 4 for ``"joints"``, 3 channels for ``"tendons"``.
+        joints_per_leg: 2, 3 or 4 for ``"joints"``, 3 channels for ``"tendons"``.
         trunk_body: name of the trunk body in the model.
         foot_geoms: foot geom names in LEGS order.
         state_joints: names of the joints reported in ``joint_positions``, in command layout.

@@ -41,7 +41,7 @@ from spinalcpg.cpg.oscillators import (
     real_step_matrix,
     step_matrix,
 )
-from spinalcpg.cpg.patterns import command_map, waveform_map
+from spinalcpg.cpg.patterns import command_map, shifted_terms, waveform_map
 from spinalcpg.cpg.waveforms import PreparedCommands, WaveformTable, check_dtype, commands
 
 AROUSAL_RANGE = (0.0, 1.0)
@@ -56,9 +56,10 @@ class BatchedSpinalCPG:
 
     Args:
         n_robots: batch size N (>= 1).
-        n_actuators: commands per robot: ``4 x joints_per_leg`` (12 for the Go2,
-            16 for four-joint legs; 12 for ``compute_tendon``).
-        joints_per_leg: 3 ([abd, hip, knee]) or 4 ([abd, hip, knee, ankle]).
+        n_actuators: commands per robot: ``4 x joints_per_leg`` (12 for the Go2, 8
+            for the Ant, 16 for four-joint legs; 12 for ``compute_tendon``).
+        joints_per_leg: 2 ([hip, knee]: no abduction, steering by stride asymmetry
+            alone), 3 ([abd, hip, knee]) or 4 ([abd, hip, knee, ankle]).
         config: parameters; ``SpinalCPGConfig()`` (the spec's defaults) if None.
         dtype: precision of the state and the commands, ``np.float64`` (default) or
             ``np.float32`` (for large batches: about twice as fast; phases stay unit
@@ -83,7 +84,7 @@ class BatchedSpinalCPG:
     ) -> None:
         if isinstance(n_robots, bool) or not isinstance(n_robots, (int, np.integer)) or n_robots < 1:
             raise ValueError(f"n_robots must be a positive integer, got {n_robots!r}")
-        joint_names(joints_per_leg)  # validates 3 or 4
+        joint_names(joints_per_leg)  # validates 2, 3 or 4
         if n_actuators != N_LEGS * joints_per_leg:
             raise ValueError(
                 f"n_actuators must be {N_LEGS} x joints_per_leg = {N_LEGS * joints_per_leg}, "
@@ -96,7 +97,7 @@ class BatchedSpinalCPG:
         self.joints_per_leg = int(joints_per_leg)
         self.config = config or SpinalCPGConfig()
         self.dtype = check_dtype(dtype)
-        self._waves = waveform_map(self.config, self.joints_per_leg - 1)
+        self._waves = waveform_map(self.config, shifted_terms(self.joints_per_leg))
         self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
             self._maps[True] = command_map(self.config, len(TENDON_CHANNELS), True)
@@ -172,7 +173,8 @@ class BatchedSpinalCPG:
         steering=0.0,
     ) -> np.ndarray:
         """One step of per-joint commands, shape ``(N, n_actuators)``, leg-major:
-        ``[FL abd, FL hip, FL knee(, FL ankle), FR ..., RL ..., RR ...]``."""
+        ``[FL abd, FL hip, FL knee(, FL ankle), FR ..., RL ..., RR ...]`` (``[FL hip,
+        FL knee, FR ...]`` for two-joint legs)."""
         return self._step(dt, arousal, freq_scale, amp_scale, steering, False)
 
     def compute_tendon(

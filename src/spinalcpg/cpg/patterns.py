@@ -33,6 +33,11 @@ Extensions, each neutral at its default:
   moves the front feet toward the inner side and the rear feet toward the
   outer side during stance, which yaws the trunk the same way.
 
+Two-joint legs (``[hip, knee]``, :data:`spinalcpg.conventions.JOINTS_2`) have no
+abduction channel: the bump and the steering sweep are not read, and steering
+acts through the hip stride asymmetry alone. Their hip and knee commands are
+those of a three-joint leg with the same config.
+
 Every command is clipped to [-1, 1].
 
 **How it is computed.** Every command is a linear combination of per-leg
@@ -48,7 +53,8 @@ channel     waveform (``psi``: the duty-factor-warped phase)
 3+T .. 2+2T ``max(S_t, 0)``, which carries the sign-dependent gains
 =========== =====================================================================
 
-(``T`` = joints per leg - 1.) Commands are ``table^T @ K`` with ``K`` derived once
+(``T`` = the phase-shifted terms, :func:`shifted_terms`: 2 for [hip, knee] and
+[abd, hip, knee] legs and for tendons, 3 with the ankle.) Commands are ``table^T @ K`` with ``K`` derived once
 per config (:class:`CommandMap`). Without a duty-factor warp the ``S_t`` are
 linear in ``(cos, sin)``, so the oscillator step and their read-out can be one
 matrix product (:class:`WaveformMap`), and a step of any batch size is a
@@ -62,10 +68,12 @@ from functools import lru_cache
 
 import numpy as np
 
-from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS
+from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS, joint_names
 from spinalcpg.cpg.config import SpinalCPGConfig
 
 _HALF_PI = 0.5 * np.pi
+#: The term behind each joint: 0 the abduction bump, 1.. the phase-shifted terms hip, knee, ankle.
+JOINT_TERM = {"abd": 0, "hip": 1, "knee": 2, "ankle": 3}
 #: Tendon channels [yaw, lift, extend] are the joint terms [abd, knee, hip].
 TENDON_FROM_JOINT = (0, 2, 1)
 #: Channels of the waveform table holding the oscillator state.
@@ -74,6 +82,16 @@ COS, SIN = 0, 1
 _BUMP_MAX = np.sqrt(2.0)
 #: Slack of the clip test for the rounding of a float32 command (about 1e-7 per term).
 _ROUNDING_MARGIN = 1e-5
+
+
+def joint_terms(joints_per_leg: int) -> tuple[int, ...]:
+    """The term (:data:`JOINT_TERM`) of each joint slot of a leg of ``joints_per_leg`` (2, 3 or 4) joints."""
+    return tuple(JOINT_TERM[name] for name in joint_names(joints_per_leg))
+
+
+def shifted_terms(joints_per_leg: int) -> int:
+    """T, the phase-shifted terms (hip, knee(, ankle)) a leg of ``joints_per_leg`` joints reads."""
+    return max(joint_terms(joints_per_leg))
 
 
 def n_channels(terms: int) -> int:
@@ -152,12 +170,12 @@ class CommandMap:
     """
 
     def __init__(self, c: SpinalCPGConfig, joints_per_leg: int, tendons: bool) -> None:
-        terms = joints_per_leg - 1
+        order = TENDON_FROM_JOINT if tendons else joint_terms(joints_per_leg)
+        terms = max(order)
         n_rows = n_channels(terms) * N_LEGS
         n_out = N_LEGS * joints_per_leg
         self.straight = np.zeros((n_rows, n_out))
         self.per_steering = np.zeros((n_rows, n_out))
-        order = TENDON_FROM_JOINT if tendons else tuple(range(joints_per_leg))
         # (joint term, amplitude, gain where S_t > 0, gain where S_t < 0), t = term - 1
         shaped = [
             (1, c.hip_amplitude, c.stance_power, c.swing_power),
@@ -168,8 +186,9 @@ class CommandMap:
         for leg in range(N_LEGS):
             col = {term: leg * joints_per_leg + slot for slot, term in enumerate(order)}
             hip_row = 2 * N_LEGS + leg
-            self.straight[bump_row + leg, col[0]] = c.abd_amplitude / _BUMP_MAX  # bump: sqrt(2) sin(phase / 2)
-            self.per_steering[hip_row, col[0]] = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
+            if 0 in col:  # abduction (two-joint legs have none)
+                self.straight[bump_row + leg, col[0]] = c.abd_amplitude / _BUMP_MAX  # sqrt(2) sin(phase / 2)
+                self.per_steering[hip_row, col[0]] = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
             for t, (term, amp, positive, negative) in enumerate(shaped):
                 wave = (2 + t) * N_LEGS + leg
                 rect = (3 + terms + t) * N_LEGS + leg

@@ -35,6 +35,7 @@ from spinalcpg.cpg.patterns import (
     WaveformMap,
     command_map,
     n_channels,
+    shifted_terms,
     warp_centred,
     waveform_map,
 )
@@ -255,16 +256,17 @@ def joint_pattern(
     steering: np.ndarray | float,
     joints_per_leg: int,
 ) -> np.ndarray:
-    """Per-joint commands ``(N, 4 x joints_per_leg)``, leg-major: [abd, hip, knee(, ankle)] per leg.
+    """Per-joint commands ``(N, 4 x joints_per_leg)``, leg-major, per leg
+    :func:`spinalcpg.conventions.joint_names`: [hip, knee], [abd, hip, knee] or [abd, hip, knee, ankle].
 
     Args:
         z: ``(N, 4)`` oscillator phasors ``exp(i phase)``.
         config: the CPG parameters.
         amplitude: amplitude pipeline value ``a`` (>= 0), a float or ``(N,)``.
         steering: steering in [-1, 1] (+ turns right), a float or ``(N,)``.
-        joints_per_leg: 3 (abd, hip, knee) or 4 (with ankle).
+        joints_per_leg: 2 (hip, knee), 3 (abd, hip, knee) or 4 (with ankle).
     """
-    table = waveform_table(z, waveform_map(config, joints_per_leg - 1))
+    table = waveform_table(z, waveform_map(config, shifted_terms(joints_per_leg)))
     return commands(table, command_map(config, joints_per_leg, False), amplitude, steering)
 
 
