@@ -54,7 +54,7 @@ class MujocoBody:
     """Common MuJoCo plumbing of a body adapter.
 
     Class attributes a subclass sets:
-        name: the robot's CLI name (``"go2"``, ``"dm-quadruped"``).
+        name: the robot's CLI name (``"go2"``, ``"dm-quadruped"``, ``"ant"``).
         layout: ``"joints"`` (``compute``) or ``"tendons"`` (``compute_tendon``).
         joints_per_leg: 2, 3 or 4 for ``"joints"``, 3 channels for ``"tendons"``.
         trunk_body: name of the trunk body in the model.

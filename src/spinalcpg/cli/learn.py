@@ -13,6 +13,7 @@ import argparse
 
 from tqdm import tqdm
 
+from spinalcpg.bodies import ROBOTS
 from spinalcpg.cli.common import maneuvering_variant_for, write_json
 from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
 
@@ -20,7 +21,7 @@ from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning
 def add_parser(sub) -> None:
     p = sub.add_parser("learn", help="an actor (spiking by default) learns online behind the competence gate",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--robot", default="go2", help="go2 or dm-quadruped (default go2)")
+    p.add_argument("--robot", default="go2", help=f"one of {', '.join(ROBOTS)} (default go2)")
     p.add_argument("--actor", default="snn", choices=ACTORS, help="the actor (default snn)")
     p.add_argument("--steps", type=int, default=150_000, help="control steps (default 150000)")
     p.add_argument("--seed", type=int, default=0, help="seed of rollouts and actor (default 0)")

@@ -7,6 +7,7 @@ id                          robot          max_episode_steps
 =========================== ============== ==================
 ``spinalcpg/Go2-v0``        ``go2``        1000 (10 s)
 ``spinalcpg/DmQuadruped-v0`` ``dm-quadruped`` 1000
+``spinalcpg/Ant-v0``        ``ant``        1000
 =========================== ============== ==================
 
 ``gymnasium.make("spinalcpg.envs:spinalcpg/Go2-v0")`` imports and makes in one call.
@@ -19,7 +20,8 @@ import gymnasium as gym
 from spinalcpg.envs.locomotion import SpinalCPGEnv
 
 #: Registered id -> robot.
-ENV_IDS: dict[str, str] = {"spinalcpg/Go2-v0": "go2", "spinalcpg/DmQuadruped-v0": "dm-quadruped"}
+ENV_IDS: dict[str, str] = {"spinalcpg/Go2-v0": "go2", "spinalcpg/DmQuadruped-v0": "dm-quadruped",
+                           "spinalcpg/Ant-v0": "ant"}
 #: Episode length of the registered environments (control steps).
 MAX_EPISODE_STEPS = 1000
 

@@ -42,10 +42,10 @@ competence earned so far, so w carries over episodes.
 Terminated when the robot falls (:func:`spinalcpg.bodies.falls.is_fallen`:
 trunk below 0.45 x standing height or up_z < 0.3); the fall also costs
 competence. Truncated after ``max_episode_steps`` (registered: 1000 control
-steps, 10 s at both robots' default 100 Hz control).
+steps, 10 s at every robot's default 100 Hz control).
 
 ## Arguments
-* ``robot``: ``"go2"`` or ``"dm-quadruped"``; default ``"go2"``.
+* ``robot``: ``"go2"``, ``"dm-quadruped"`` or ``"ant"``; default ``"go2"``.
 * ``target_speed_mps``: speed that earns reward 1 and full competence credit
   (m/s, > 0); default None = 0.8 x the robot's CPG-only speed, measured at
   construction by a 10 s rollout (seed 0).

@@ -81,7 +81,7 @@ class RolloutTask:
     """What every rollout of a run shares (picklable, sent to the workers).
 
     Attributes:
-        robot: body name (``go2``, ``dm-quadruped``).
+        robot: body name (``go2``, ``dm-quadruped``, ``ant``).
         genome: the genome (holds the base config and profile).
         seconds: rollout length (s), > 0.
         perturbation: start perturbation scale 0..1 (``MujocoBody.reset``).

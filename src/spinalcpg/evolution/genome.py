@@ -27,6 +27,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spinalcpg.bodies.ant import AntBody
 from spinalcpg.conventions import LEGS
 from spinalcpg.cpg.config import SpinalCPGConfig
 
@@ -99,6 +100,7 @@ PROFILE_GENES: dict[str, tuple[Gene, ...]] = {
         Gene("extend_yaw", 0.0, 0.6, "profile"),
         Gene("lift_neutral", 0.0, 0.12, "profile"),
     ),
+    "ant": tuple(Gene(name, low, high, "profile") for name, low, high in AntBody.profile_gene_bounds),
 }
 
 #: Joint-scale genes per robot (``--joint-scales``).
@@ -111,6 +113,7 @@ SCALE_GENES: dict[str, tuple[Gene, ...]] = {
         Gene("lift_scale", 0.5, 1.0, "profile"),
         Gene("extend_scale", 0.3, 0.79, "profile"),
     ),
+    "ant": tuple(Gene(name, low, high, "profile") for name, low, high in AntBody.scale_gene_bounds),
 }
 
 

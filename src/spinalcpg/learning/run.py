@@ -98,7 +98,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     """Run ``actor`` online behind the competence gate for ``steps`` control steps.
 
     Args:
-        robot: ``"go2"`` or ``"dm-quadruped"``.
+        robot: ``"go2"``, ``"dm-quadruped"`` or ``"ant"``.
         actor: a name from :data:`ACTORS` or an :class:`Actor`.
         steps: control steps, >= rows (rounded down to a multiple of ``rows``).
         seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed

@@ -89,7 +89,7 @@ def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
     the CPG the config and the body's layout.
 
     Args:
-        robot: ``"go2"`` or ``"dm-quadruped"``.
+        robot: a name of :data:`spinalcpg.bodies.ROBOTS` (``"go2"``, ``"dm-quadruped"``, ``"ant"``).
         gait: a gait name (see :func:`default_config`).
         variant: a shipped variant (e.g. :data:`MANEUVERING_VARIANT`), or None for the default.
         **body_kwargs: further arguments of the body adapter (e.g. ``model=`` for a scene).

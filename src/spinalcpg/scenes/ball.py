@@ -111,7 +111,7 @@ def make_ball_scene(robot: str, ball_xy, profile: dict | None = None) -> BallSce
 
         body = make_body("dm-quadruped", profile=profile, with_ball=True, ball_xy=xy)
         return BallScene(body, xy, DM_BALL_RADIUS)
-    raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+    raise ValueError(f"ball scenes exist for go2 and dm-quadruped (of {list(ROBOTS)}), got {robot!r}")
 
 
 def _go2_spec() -> mujoco.MjSpec:
