@@ -17,7 +17,7 @@ from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 def test_every_robot_ships_a_trot_with_provenance_and_its_body_profile():
     shipped = shipped_presets()
-    assert ("go2", "trot", None) in shipped and ("dm-quadruped", "trot", None) in shipped
+    assert {("go2", "trot", None), ("dm-quadruped", "trot", None), ("ant", "trot", None)} <= set(shipped)
     assert ("go2", "trot", "handtuned") in shipped
     for robot, gait, variant in shipped:
         config, meta = default_config(robot, gait, variant)
@@ -45,7 +45,8 @@ def test_other_gaits_derive_from_the_trot():
         default_config("go2", "canter")
 
 
-@pytest.mark.parametrize(("robot", "variant"), [("go2", None), ("go2", "handtuned"), ("dm-quadruped", None)])
+@pytest.mark.parametrize(("robot", "variant"), [("go2", None), ("go2", "handtuned"), ("dm-quadruped", None),
+                                                ("ant", None)])
 def test_shipped_trot_walks_forward_from_the_first_step(robot, variant):
     config, meta = default_config(robot, "trot", variant)
     body = make_body(robot, profile=meta.get("body_profile"))
