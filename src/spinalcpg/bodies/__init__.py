@@ -7,6 +7,8 @@ name            model                                    command layout
                 turned into PD servos)                   per leg
 ``dm-quadruped`` dm_control suite quadruped (tendons,    tendons: [yaw, lift,
                 position servos)                         extend] per leg
+``ant``         Gymnasium's ``ant.xml`` (torque motors   joints: [hip, knee]
+                turned into PD servos)                   per leg
 =============== ======================================== ======================
 """
 

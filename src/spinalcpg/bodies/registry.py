@@ -84,6 +84,14 @@ ROBOTS: dict[str, Robot] = {
                            ("lift_neutral", 0.0, 0.12)),
             scale_genes=(("lift_scale", 0.5, 1.0), ("extend_scale", 0.3, 0.79)),
         ),
+        Robot(
+            name="ant",
+            title="Gymnasium's Ant (ant.xml), 2 joints per leg [hip, knee], torque motors as PD servos",
+            module="spinalcpg.bodies.ant", body_class="AntBody", profile_class="AntProfile",
+            spec_function="ant_spec", env_id="spinalcpg/Ant-v0",
+            profile_genes=(("kp", 150.0, 1000.0), ("kd", 5.0, 40.0), ("knee_neutral", 0.75, 0.95)),
+            scale_genes=(("hip_scale", 0.25, 0.52), ("knee_scale", 0.1, 0.27)),
+        ),
     )
 }
 
