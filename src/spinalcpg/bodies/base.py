@@ -20,6 +20,15 @@ import numpy as np
 
 from spinalcpg.conventions import LEGS, roll_pitch_from_quaternion, up_z_from_quaternion, yaw_from_quaternion
 
+#: How a reset may start the robot (see :meth:`MujocoBody.reset`).
+STARTS: tuple[str, ...] = ("upright", "random")
+#: A random start first places the trunk at this fraction of its standing height above the ground.
+RANDOM_START_HEIGHT_FRACTION: float = 1.0
+#: ... and raises it in steps of this much until nothing touches the ground (m).
+RAISE_STEP_M: float = 0.01
+#: At most this many raising steps (1 m at 0.01 m).
+MAX_RAISE_STEPS: int = 100
+
 
 @dataclass(frozen=True)
 class BodyState:
@@ -163,22 +172,35 @@ class MujocoBody:
             raise ValueError(f"ground_height must be a function (x, y) -> z, got {ground_height!r}")
         self.ground_height = ground_height
 
-    def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0) -> BodyState:
-        """Put the robot in its standing pose, optionally perturbed.
+    def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0,
+              start: str = "upright") -> BodyState:
+        """Put the robot in its standing pose, optionally perturbed, or in a random orientation.
 
         Args:
-            rng: random generator for the perturbation (unused when it is 0).
+            rng: random generator for the perturbation and the random start.
             perturbation: scale of a random start perturbation, 0..1: joint angles
                 get uniform noise of +-0.05 x perturbation rad, the trunk's yaw
                 +-0.1 x perturbation rad and its height +-0.01 x perturbation m.
+            start: ``"upright"`` (standing), or ``"random"``: the trunk turned to an
+                orientation drawn uniformly (often on its side or back) and raised
+                until nothing touches the ground, as dm_control's quadruped tasks
+                start; it then drops.
+
+        Raises:
+            ValueError: for a perturbation outside [0, 1], an unknown ``start``, or
+                no ``rng`` where one is needed.
         """
         if not np.isfinite(perturbation) or not 0.0 <= perturbation <= 1.0:
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
+        if start not in STARTS:
+            raise ValueError(f"start must be one of {STARTS}, got {start!r}")
+        if rng is None and (perturbation > 0.0 or start == "random"):
+            raise ValueError("rng is required for a perturbed or random start")
         self._reset_pose()
         if perturbation > 0.0:
-            if rng is None:
-                raise ValueError("rng is required when perturbation > 0")
             self._perturb(rng, perturbation)
+        if start == "random":
+            self._random_orientation(rng)
         self._work[:] = 0.0
         mujoco.mj_forward(self.model, self.data)
         self._ctrl_from_command(np.zeros(self.n_commands))
@@ -272,6 +294,21 @@ class MujocoBody:
         quat = np.empty(4)
         mujoco.mju_mulQuat(quat, turn, d.qpos[3:7].copy())
         d.qpos[3:7] = quat
+
+    def _random_orientation(self, rng: np.random.Generator) -> None:
+        """Turn the trunk (free joint ``qpos[3:7]``) to a uniformly random orientation, then raise it
+        in steps of :data:`RAISE_STEP_M` until no geom touches the ground (dm_control's recipe)."""
+        d = self.data
+        quat = rng.standard_normal(4)
+        d.qpos[3:7] = quat / np.linalg.norm(quat)
+        d.qvel[:] = 0.0
+        ground = self.ground_height(float(d.qpos[0]), float(d.qpos[1]))
+        d.qpos[2] = ground + self.standing_height * RANDOM_START_HEIGHT_FRACTION
+        for _ in range(MAX_RAISE_STEPS):
+            mujoco.mj_forward(self.model, d)
+            if not any(a in self._floor_geoms or b in self._floor_geoms for a, b in d.contact.geom[: d.ncon].tolist()):
+                break
+            d.qpos[2] += RAISE_STEP_M
 
     def _ctrl_from_command(self, command: np.ndarray) -> None:
         # MuJoCo clamps ctrl to each actuator's ctrlrange itself.

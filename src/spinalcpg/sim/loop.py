@@ -33,6 +33,7 @@ import numpy as np
 from spinalcpg.bodies.base import BodyState, MujocoBody
 from spinalcpg.cpg.drive import Drive, Feedback
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.reflexes import Reflex, SensoryDelay, SensoryFeedback
 
 #: ``descending(state) -> Drive``: a brainstem controller (heading hold, ball chaser).
 DescendingFn = Callable[[BodyState], Drive]
@@ -148,9 +149,10 @@ class ControlLoop:
         zero = np.zeros(body.n_commands)
         self.signals = Signals(body.state(), Drive(), None, zero, zero)
 
-    def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0) -> BodyState:
+    def reset(self, rng: np.random.Generator | None = None, perturbation: float = 0.0,
+              start: str = "upright") -> BodyState:
         """Reset the body (see ``MujocoBody.reset``) and every stage; returns the state."""
-        state = self.body.reset(rng, perturbation)
+        state = self.body.reset(rng, perturbation, start)
         self.signals = Signals(state, Drive(), None, self.signals.cpg_command, self.signals.command)
         for stage in self.stages:
             stage.reset()
@@ -187,17 +189,24 @@ class ControlLoop:
 
 
 def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | DescendingFn = Drive(),  # noqa: B008
-                    reflexes: Sequence[Stage] = (), motor: MotorFn | None = None) -> list[Stage]:
-    """The usual stage list: brainstem, CPG, ``reflexes`` (in their order), then the gate's motor.
+                    reflexes: Sequence[Stage] = (), motor: MotorFn | None = None,
+                    feedback_delay_s: float = 0.0) -> list[Stage]:
+    """The usual stage list: [sensory delay], brainstem, sensory feedback, CPG, ``reflexes``, the gate's motor.
 
-    A reflex stage with ``before_cpg = True`` (sensory feedback into the oscillators)
-    is placed before the CPG, the others after it.
+    Reflexes (:class:`spinalcpg.reflexes.Reflex`) that feed the oscillators
+    (``phase_shift``) are summed by one :class:`~spinalcpg.reflexes.SensoryFeedback`
+    stage before the CPG; every reflex then runs after the CPG, in the given order
+    (its command correction). Any other stage in ``reflexes`` runs after the CPG.
+    With ``feedback_delay_s`` > 0 a :class:`~spinalcpg.reflexes.SensoryDelay` comes first.
     """
     check_layout(body, cpg)
-    before = [r for r in reflexes if getattr(r, "before_cpg", False)]
-    after = [r for r in reflexes if not getattr(r, "before_cpg", False)]
-    stages: list[Stage] = [BrainstemStage(descending), *before,
-                           CPGStage(cpg, body.control_dt, body.layout == "tendons"), *after]
+    feeding = [r for r in reflexes if isinstance(r, Reflex) and type(r).phase_shift is not Reflex.phase_shift]
+    stages: list[Stage] = [SensoryDelay(feedback_delay_s, body.control_dt)] if feedback_delay_s > 0 else []
+    stages.append(BrainstemStage(descending))
+    if feeding:
+        stages.append(SensoryFeedback(feeding))
+    stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons"))
+    stages.extend(reflexes)
     if motor is not None:
         stages.append(MotorStage(motor))
     return stages

@@ -67,6 +67,9 @@ def run_rollout(
     motor: MotorFn | None = None,
     reflexes: Sequence[Stage] = (),
     stages: Sequence[Stage] | None = None,
+    disturbances: Sequence[Callable[[MujocoBody], None]] = (),
+    start: str = "upright",
+    feedback_delay_s: float = 0.0,
     perturbation: float = 0.0,
     auto_reset: bool = False,
     stop_on_fall: bool = False,
@@ -89,6 +92,10 @@ def run_rollout(
             by :func:`~spinalcpg.sim.loop.standard_stages`.
         stages: the whole stage list instead (then ``descending``, ``reflexes`` and
             ``motor`` are not used; ``motor`` still names the weight to record).
+        disturbances: what the world does, each ``disturbance(body)`` with ``reset()``,
+            called after every control step (e.g. :class:`~spinalcpg.sim.disturbances.LateralKicks`).
+        start: ``"upright"`` or ``"random"`` (orientation; see ``MujocoBody.reset``).
+        feedback_delay_s: sensory delay of every stage (s, [0, 1]; :class:`~spinalcpg.reflexes.SensoryDelay`).
         perturbation: start perturbation scale 0..1 (see ``MujocoBody.reset``).
         auto_reset: after a fall, reset the robot and the CPG and go on.
         stop_on_fall: end the rollout at the first fall (the duration stays
@@ -114,13 +121,17 @@ def run_rollout(
             f"dt {dt!r} s does not match the body's control period {body.control_dt!r} s"
         )
     check_layout(body, cpg)
-    loop = ControlLoop(body, stages if stages is not None else standard_stages(body, cpg, descending, reflexes, motor))
+    if stages is None:
+        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s)
+    loop = ControlLoop(body, stages)
     rng = np.random.default_rng(seed)
     n_steps = max(1, int(round(seconds / body.control_dt)))
     recorder = _Recorder(n_steps, body.n_commands) if record else None
     weight_of = getattr(motor, "cpg_weight", None) is not None
 
-    state = loop.reset(rng, perturbation)
+    state = loop.reset(rng, perturbation, start)
+    for disturbance in disturbances:
+        disturbance.reset()
     tracker = SegmentTracker()
     tracker.start_segment(state.position, state.yaw)
     fallen = False
@@ -130,6 +141,9 @@ def run_rollout(
     for k in range(n_steps):
         signals = loop.plan()
         state = loop.act()
+        if disturbances:
+            for disturbance in disturbances:
+                disturbance(body)
         if on_step is not None:
             on_step(body)
         tracker.step(state.position, state.yaw, state.foot_contacts)
@@ -144,7 +158,9 @@ def run_rollout(
             if auto_reset:
                 tracker.end_segment(state.position)
                 energy_j += body.energy_j
-                state = loop.reset(rng, perturbation)
+                state = loop.reset(rng, perturbation, start)
+                for disturbance in disturbances:
+                    disturbance.reset()
                 tracker.start_segment(state.position, state.yaw)
                 now_fallen = False
         fallen = now_fallen

@@ -1,0 +1,122 @@
+"""What every reflex knows of the walker: which command slot does what, the control period, the weight.
+
+A reflex is a stage of the control loop (:mod:`spinalcpg.sim.loop`). It reads
+only what a real robot senses (``signals.state``: joint angles and velocities,
+IMU attitude and rates, foot contacts and forces) and the CPG's own phases, and
+acts in one or both of two ways:
+
+* ``phase_shift(signals) -> (4,) rad or None``: feedback *into the oscillators*
+  (phase resetting, load feedback), summed over reflexes by the
+  :class:`SensoryFeedback` stage that runs just before the CPG;
+* ``__call__(signals)``: a correction of the motor command after the CPG
+  (posture, stumble, righting), written as a new array (never in place).
+
+Command slots per leg, in the package's conventions (:mod:`spinalcpg.conventions`):
+``length`` (+ shortens the leg: the knee's flexion, or the dm quadruped's lift),
+``swing`` (+ moves the foot rearward: the hip, or the extend tendon) and
+``abd`` (+ moves the foot away from the midline: abduction, or the yaw channel;
+None for two-joint legs).
+"""
+
+from __future__ import annotations
+
+import math
+from dataclasses import dataclass
+
+import numpy as np
+
+from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.conventions import N_LEGS, TWO_PI, joint_names
+from spinalcpg.cpg.drive import Feedback
+from spinalcpg.cpg.network import SpinalCPG
+
+#: Standard gravity (m/s^2).
+GRAVITY: float = 9.81
+
+
+@dataclass(frozen=True)
+class Walker:
+    """The facts about a body and its CPG that the reflexes need.
+
+    Attributes:
+        dt: control period (s).
+        n_commands: command length (4 legs x slots per leg).
+        per_leg: command slots per leg.
+        length_slot, swing_slot: slot indices (see the module doc).
+        abd_slot: slot index, or None (no abduction channel).
+        weight_n: the robot's weight (N).
+        cpg: the CPG (its phases and duty factor).
+    """
+
+    dt: float
+    n_commands: int
+    per_leg: int
+    length_slot: int
+    swing_slot: int
+    abd_slot: int | None
+    weight_n: float
+    cpg: SpinalCPG
+
+    @classmethod
+    def of(cls, body: MujocoBody, cpg: SpinalCPG) -> Walker:
+        """The walker facts of ``body`` driven by ``cpg``."""
+        if body.layout == "tendons":  # [yaw, lift, extend]
+            length, swing, abd = 1, 2, 0
+        else:
+            names = joint_names(body.joints_per_leg)
+            length, swing = names.index("knee"), names.index("hip")
+            abd = names.index("abd") if "abd" in names else None
+        per_leg = body.n_commands // N_LEGS
+        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg)
+
+    def slot(self, slot: int) -> np.ndarray:
+        """Command indices of ``slot`` on the four legs (FL, FR, RL, RR)."""
+        return np.arange(N_LEGS) * self.per_leg + slot
+
+    def stance_phase(self, phases: np.ndarray) -> np.ndarray:
+        """Each leg's phase measured from the middle of its stance (rad, (-pi, pi]); the stance is
+        ``|value| <= pi x duty_factor`` (the hip retracting, see :mod:`spinalcpg.cpg.patterns`)."""
+        centre = -0.5 * math.pi + math.pi * self.cpg.config.duty_factor
+        return np.mod(phases - centre + math.pi, TWO_PI) - math.pi
+
+    @property
+    def stance_half_width(self) -> float:
+        """Half the stance's phase span (rad): ``pi x duty_factor``."""
+        return math.pi * self.cpg.config.duty_factor
+
+
+class Reflex:
+    """Base of the reflexes: no phase shift, no command correction, nothing to reset (override what applies).
+
+    Subclasses set :attr:`name` (the name ``--reflexes`` takes) and build from a :class:`Walker`.
+    """
+
+    name: str = ""
+
+    def reset(self) -> None:
+        """A new run: forget any state."""
+
+    def phase_shift(self, signals) -> np.ndarray | None:
+        """Feedback into the oscillators this step: ``(4,)`` rad, or None."""
+        return None
+
+    def __call__(self, signals) -> None:
+        """Correct ``signals.command`` (assign a new array)."""
+
+
+class SensoryFeedback:
+    """The stage before the CPG: ``signals.feedback`` = the sum of the reflexes' phase shifts."""
+
+    def __init__(self, reflexes) -> None:
+        self.reflexes = tuple(reflexes)
+
+    def reset(self) -> None:
+        """Nothing of its own (each reflex is reset as a stage)."""
+
+    def __call__(self, signals) -> None:
+        total = None
+        for reflex in self.reflexes:
+            shift = reflex.phase_shift(signals)
+            if shift is not None:
+                total = shift if total is None else total + shift
+        signals.feedback = None if total is None else Feedback(phase_shift=total)

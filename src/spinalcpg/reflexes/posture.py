@@ -1,0 +1,75 @@
+"""The vestibulospinal posture reflex: trunk roll and pitch (and their rates) corrected through leg length, abduction.
+
+Biology: the vestibular organs and neck receptors drive the limb extensors of
+the side and end that sink (vestibulospinal reflexes; Tekken's "vestibulospinal
+reflex", Kimura, Fukuoka & Cohen 2007, lengthens the legs on the lower side).
+
+Formula, from the IMU's roll and pitch (rad) and their rates (rad/s), each step::
+
+    r = roll_gain x roll + rate_gain x roll_rate          (roll +: right side down)
+    p = pitch_gain x pitch + rate_gain x pitch_rate       (pitch +: nose down)
+    length_i += side_i x r - fore_aft_i x p               (command units; + shortens)
+    abd_i    += -side_i x abd_gain x r                    (+ away from the midline)
+
+with ``side`` +1 on the left legs, -1 on the right, ``fore_aft`` +1 front, -1
+rear: the legs of the sinking side and end lengthen, the others shorten, and
+the feet step toward the side the trunk falls to. On a slope the same law
+levels the trunk (front legs shorter uphill, longer downhill).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE
+from spinalcpg.params import check_fields, param
+from spinalcpg.reflexes.base import Reflex, Walker
+
+
+@dataclass(frozen=True)
+class PostureGains:
+    """Gains of the posture reflex (command units per radian, or per rad/s).
+
+    Attributes:
+        roll_gain: leg-length change per rad of roll [1/rad, [0, 5]]; default 1.0.
+        pitch_gain: leg-length change per rad of pitch [1/rad, [0, 5]]; default 1.0.
+        rate_gain: the same per rad/s of roll or pitch rate [s/rad, [0, 0.5]]; default 0.05.
+        abd_gain: abduction per unit of the roll correction [-, [0, 3]]; default 0.5.
+        limit: largest correction of any one command [-, [0, 1]]; default 0.4.
+    """
+
+    roll_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of roll")
+    pitch_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of pitch")
+    rate_gain: float = param(0.05, "s/rad", 0.0, 0.5, "leg length per rad/s")
+    abd_gain: float = param(0.5, "-", 0.0, 3.0, "abduction per unit roll correction")
+    limit: float = param(0.4, "-", 0.0, 1.0, "largest correction")
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+class Posture(Reflex):
+    """Vestibulospinal posture reflex (see the module doc)."""
+
+    name = "posture"
+
+    def __init__(self, walker: Walker, gains: PostureGains = PostureGains()) -> None:  # noqa: B008 -- frozen
+        self.gains = gains
+        n = walker.n_commands
+        # delta = roll_term x roll_map + pitch_term x pitch_map
+        self._roll_map = np.zeros(n)
+        self._pitch_map = np.zeros(n)
+        self._roll_map[walker.slot(walker.length_slot)] = LEG_SIDE
+        self._pitch_map[walker.slot(walker.length_slot)] = -LEG_FORE_AFT
+        if walker.abd_slot is not None:
+            self._roll_map[walker.slot(walker.abd_slot)] = -LEG_SIDE * gains.abd_gain
+
+    def __call__(self, signals) -> None:
+        g, s = self.gains, signals.state
+        w = s.angular_velocity
+        r = g.roll_gain * s.roll + g.rate_gain * float(w[0])
+        p = g.pitch_gain * s.pitch + g.rate_gain * float(w[1])
+        delta = np.clip(r * self._roll_map + p * self._pitch_map, -g.limit, g.limit)
+        signals.command = signals.command + delta
