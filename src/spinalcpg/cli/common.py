@@ -8,10 +8,11 @@ import math
 
 import numpy as np
 
+from spinalcpg.atomic import write_json_atomic
 from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import GAITS, gait_offsets
-from spinalcpg.cpg.io import load_cpg_config, write_json_atomic
+from spinalcpg.cpg.io import load_cpg_config
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.presets import default_config, maneuvering_variant
 from spinalcpg.sim.metrics import RolloutResult

@@ -44,12 +44,11 @@ from __future__ import annotations
 
 import json
 import math
-import os
-import tempfile
 from dataclasses import asdict, fields
 from os import PathLike
 from pathlib import Path
 
+from spinalcpg.atomic import write_json_atomic
 from spinalcpg.cpg.config import SpinalCPGConfig
 
 FORMAT_NAME = "spinalcpg/cpg_config"
@@ -81,14 +80,7 @@ def load_cpg_config(path: str | PathLike) -> tuple[SpinalCPGConfig, dict]:
         ValueError: naming the file and the offending field.
     """
     path = Path(path)
-    try:
-        text = path.read_text(encoding="utf-8")
-    except OSError as exc:
-        raise ValueError(f"{path}: cannot read the CPG config file ({exc.strerror or exc})") from None
-    try:
-        data = json.loads(text)
-    except json.JSONDecodeError as exc:
-        raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    data = read_json(path, "CPG config file")
     if not isinstance(data, dict):
         raise ValueError(f"{path}: the top level must be a JSON object, got {type(data).__name__}")
     if "format" in data:
@@ -98,6 +90,32 @@ def load_cpg_config(path: str | PathLike) -> tuple[SpinalCPGConfig, dict]:
     raise ValueError(
         f"{path}: field 'format' (spinalcpg) or 'base_frequency' (reference format) is missing"
     )
+
+
+def read_json(path: str | PathLike, what: str) -> object:
+    """The JSON document in ``path`` (UTF-8); ValueError naming the file and what is wrong.
+
+    ``what`` names the kind of file in the message (e.g. ``"CPG config file"``).
+    Refused in one line: a missing or unreadable file, bytes that are not UTF-8
+    (binary, UTF-16), invalid JSON, nesting too deep for the parser, and integers
+    of more digits than Python converts (4300).
+    """
+    path = Path(path)
+    try:
+        text = path.read_bytes().decode("utf-8")
+    except OSError as exc:
+        raise ValueError(f"{path}: cannot read the {what} ({exc.strerror or exc})") from None
+    except UnicodeDecodeError as exc:
+        raise ValueError(f"{path}: the {what} is not UTF-8 text (byte {exc.start}); "
+                         "it must be a UTF-8 JSON file") from None
+    try:
+        return json.loads(text)
+    except json.JSONDecodeError as exc:
+        raise ValueError(f"{path}: not valid JSON ({exc.msg} at line {exc.lineno})") from None
+    except RecursionError:
+        raise ValueError(f"{path}: not valid JSON for a {what} (nested too deeply)") from None
+    except ValueError as exc:  # e.g. an integer of more than 4300 digits
+        raise ValueError(f"{path}: not valid JSON for a {what} ({str(exc).splitlines()[0]})") from None
 
 
 def save_cpg_config(path: str | PathLike, config: SpinalCPGConfig, metadata: dict | None = None) -> None:
@@ -113,24 +131,6 @@ def save_cpg_config(path: str | PathLike, config: SpinalCPGConfig, metadata: dic
     cfg["phase_offsets"] = list(config.phase_offsets)
     doc = {"format": FORMAT_NAME, "version": FORMAT_VERSION, "config": cfg, "metadata": metadata or {}}
     write_json_atomic(path, doc)
-
-
-def write_json_atomic(path: str | PathLike, doc: object) -> None:
-    """Write ``doc`` as JSON to ``path`` atomically (temporary file, fsync, rename)."""
-    path = Path(path)
-    text = json.dumps(doc, indent=2, allow_nan=False) + "\n"
-    path.parent.mkdir(parents=True, exist_ok=True)
-    fd, tmp = tempfile.mkstemp(prefix=f".{path.name}.", suffix=".tmp", dir=path.parent)
-    try:
-        with os.fdopen(fd, "w", encoding="utf-8") as f:
-            f.write(text)
-            f.flush()
-            os.fsync(f.fileno())
-        os.replace(tmp, path)
-    except BaseException:
-        if os.path.exists(tmp):
-            os.unlink(tmp)
-        raise
 
 
 def _load_ours(path: Path, data: dict) -> tuple[SpinalCPGConfig, dict]:

@@ -26,9 +26,11 @@ import numpy as np
 from spinalcpg.actors.base import Actor
 from spinalcpg.actors.simple import CPGCopyActor, RandomActor, ZeroActor
 from spinalcpg.actors.snn import SpikingActor
+from spinalcpg.atomic import save_figure
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord, cpg_only_speed
 from spinalcpg.gating.competence import CompetenceEstimator
+from spinalcpg.progress import progress_bar
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
 
@@ -127,7 +129,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     gate = ActorGate(CompetenceEstimator(TARGET_SPEED_FRACTION * cpg_speed, body.control_dt))
     gated = GatedMotor(agent, cpg, body, gate)
     per_row = int(steps) // rows
-    bar = _bar(per_row * rows, f"{body.name} learn ({name})") if progress else None
+    bar = progress_bar(total=per_row * rows, desc=f"{body.name} learn ({name})", unit="step") if progress else None
     motor = _ProgressMotor(gated, gate, bar)
 
     table: list[dict] = []
@@ -188,12 +190,6 @@ def _row(i: int, per_row: int, result: RolloutResult, gate: ActorGate) -> dict:
     }
 
 
-def _bar(total: int, desc: str):
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, unit="step", smoothing=0.1)
-
-
 ROW_HEADER = (f"{'step':>8s} {'time s':>8s} {'competence':>10s} {'CPG w':>6s} {'agree':>6s} "
               f"{'speed m/s':>9s} {'falls':>5s}")
 
@@ -236,5 +232,5 @@ def plot_learning_curve(result: LearningResult, path: str, title: str | None = N
     bottom.legend(loc="lower right", fontsize=8)
     fig.suptitle(title or f"{result.robot}: {result.actor} actor behind the competence gate (seed {result.seed})")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)

@@ -12,6 +12,7 @@ import os
 import numpy as np
 from matplotlib.figure import Figure
 
+from spinalcpg.atomic import save_figure
 from spinalcpg.conventions import LEGS
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.viz.gait_diagram import draw_gait_diagram
@@ -94,7 +95,7 @@ def plot_gait_comparison(results: dict[str, RolloutResult], path: str | os.PathL
     fig.suptitle(f"{title or 'Gaits compared'}\n{r0.robot}, {r0.duration_s:g} s per gait, seed {r0.seed}",
                  fontsize=12)
     if path is not None:
-        fig.savefig(path)
+        save_figure(fig, path)
     return fig
 
 

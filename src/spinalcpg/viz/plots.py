@@ -18,6 +18,7 @@ import os
 import numpy as np
 from matplotlib.figure import Figure
 
+from spinalcpg.atomic import save_figure
 from spinalcpg.conventions import LEGS, TENDON_CHANNELS, joint_names
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.viz.gait_diagram import draw_gait_diagram
@@ -131,7 +132,7 @@ def plot_rollout(result: RolloutResult, path: str | os.PathLike | None, title: s
 
     fig.suptitle(f"{title or result.robot}\n{_summary(result)}", fontsize=12)
     if path is not None:
-        fig.savefig(path)
+        save_figure(fig, path)
     return fig
 
 

@@ -28,7 +28,9 @@ from pathlib import Path
 import mujoco
 import numpy as np
 
+from spinalcpg.atomic import atomic_output
 from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.progress import progress_bar
 
 #: Video formats, by file suffix.
 VIDEO_SUFFIXES: tuple[str, ...] = (".mp4", ".gif")
@@ -119,11 +121,18 @@ class VideoRecorder:
         self._control_dt = body.control_dt
         self._steps = 0
         _check_writer(suffix)
-        self._renderer = _make_renderer(body.model, width, height)
+        self._output = atomic_output(self.path)  # the video is renamed over path when complete
+        tmp = self._output.__enter__()
         try:
-            self._writer = _open_writer(self.path, self.fps)
-        except Exception:
+            self._renderer = _make_renderer(body.model, width, height)
+        except BaseException as exc:
+            self._output.__exit__(type(exc), exc, exc.__traceback__)
+            raise
+        try:
+            self._writer = _open_writer(tmp, self.fps)
+        except BaseException as exc:
             self._renderer.close()
+            self._output.__exit__(type(exc), exc, exc.__traceback__)
             raise
         self._renderer.scene.flags[mujoco.mjtRndFlag.mjRND_SHADOW] = int(bool(shadows))
         self._renderer.scene.flags[mujoco.mjtRndFlag.mjRND_REFLECTION] = 0
@@ -135,10 +144,8 @@ class VideoRecorder:
         self.camera.elevation = float(elevation)
         self._bar = None
         if duration_s is not None:
-            from tqdm import tqdm
-
-            self._bar = tqdm(total=int(duration_s * self.fps) + 1, desc=f"rendering {self.path.name}",
-                             unit="frame", smoothing=0.1)
+            self._bar = progress_bar(total=int(duration_s * self.fps) + 1, desc=f"rendering {self.path.name}",
+                                     unit="frame")
 
     def __call__(self, body: MujocoBody) -> None:
         """Called after every control step: render a frame if one is due."""
@@ -155,21 +162,32 @@ class VideoRecorder:
         self._renderer.update_scene(body.data, camera=self.camera)
         return self._renderer.render()
 
-    def close(self) -> None:
-        """Finish the file and free the renderer (idempotent)."""
+    def close(self, exc: BaseException | None = None) -> None:
+        """Finish the file and free the renderer (idempotent).
+
+        Without ``exc`` the finished video replaces the file at ``path``; with the
+        exception that interrupted the recording (Ctrl-C, an error) the partial
+        video is discarded and an existing file at ``path`` is left as it was.
+        """
         if self._bar is not None:
             self._bar.close()
             self._bar = None
         if self._writer is not None:
-            self._writer.close()
-            self._writer = None
-            self._renderer.close()
+            writer, self._writer = self._writer, None
+            try:
+                writer.close()
+            except BaseException as err:
+                exc = exc or err
+                raise
+            finally:
+                self._renderer.close()
+                self._output.__exit__(None if exc is None else type(exc), exc, None)
 
     def __enter__(self) -> VideoRecorder:
         return self
 
-    def __exit__(self, *exc) -> None:
-        self.close()
+    def __exit__(self, exc_type, exc, tb) -> None:
+        self.close(exc)
 
 
 def _check_writer(suffix: str) -> None:
