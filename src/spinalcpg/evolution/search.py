@@ -18,18 +18,17 @@ so far, the history) and the output cpg_config.json (the best so far) are
 written atomically, so an interrupted run (Ctrl-C, a kill) leaves both, and
 ``resume=True`` continues from the checkpoint exactly where the run stopped
 (cma samples from numpy's global generator, whose state is saved with cma's,
-so a resumed run equals an uninterrupted one). The checkpoint holds pickled
-state: only resume from checkpoints you wrote.
+so a resumed run equals an uninterrupted one). The checkpoint is plain JSON
+numbers, checked field by field before a resumed run starts
+(:mod:`spinalcpg.evolution.checkpoint`): no file can make it run code.
 """
 
 from __future__ import annotations
 
-import base64
 import dataclasses
 import datetime
 import json
 import math
-import pickle
 import time
 from dataclasses import dataclass, field
 from pathlib import Path
@@ -37,12 +36,12 @@ from pathlib import Path
 import cma
 import numpy as np
 
-from spinalcpg.cpg.io import save_cpg_config, write_json_atomic
+from spinalcpg.atomic import write_json_atomic
+from spinalcpg.cpg.io import save_cpg_config
+from spinalcpg.evolution.checkpoint import RunState, checkpoint_doc, read_checkpoint, restore_cma
 from spinalcpg.evolution.fitness import FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
 from spinalcpg.evolution.genome import Genome
-
-CHECKPOINT_FORMAT = "spinalcpg/evolve-checkpoint"
-CHECKPOINT_VERSION = 1
+from spinalcpg.progress import progress_bar
 
 
 @dataclass(frozen=True)
@@ -106,22 +105,6 @@ class Budget:
             raise ValueError(f"minutes must be a number > 0, got {self.minutes!r}")
 
 
-@dataclass
-class RunState:
-    """Progress of a run (what the checkpoint stores besides cma's state)."""
-
-    generation: int = 0
-    genomes: int = 0
-    rollouts: int = 0
-    elapsed_s: float = 0.0
-    best_fitness: float = -math.inf
-    best_x: list[float] | None = None
-    best_generation: int = 0
-    best_metrics: dict | None = None
-    history: list[dict] = field(default_factory=list)
-    stop: dict = field(default_factory=dict)
-
-
 def generation_seeds(seed: int, generation: int, n: int) -> tuple[int, ...]:
     """The rollout start seeds of ``generation`` (see the module docstring)."""
     return tuple(int(s) for s in np.random.SeedSequence([seed, generation]).generate_state(n))
@@ -152,13 +135,12 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
     """
     task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights)
     identity = _identity(settings, genome)
-    if resume:
-        es, state = _load_checkpoint(Path(checkpoint), identity)
+    if resume:  # every field is checked before the fresh strategy takes the numbers
+        fields, random_state, state = read_checkpoint(Path(checkpoint), identity, genome.size, settings.popsize)
+        es = _new_es(settings, genome, budget)
+        restore_cma(es, fields, random_state)
     else:
-        es = cma.CMAEvolutionStrategy(genome.initial(), settings.sigma0, {
-            "bounds": [0.0, 1.0], "popsize": settings.popsize, "seed": settings.seed,
-            "maxiter": budget.generations, "verbose": -9, "verb_log": 0, "verb_disp": 0,
-        })
+        es = _new_es(settings, genome, budget)
         state = RunState()
     es.opts.set({"maxiter": budget.generations})  # a resumed run may extend the budget
     bar = _bar(budget.generations, state.generation, settings.robot) if progress else None
@@ -219,27 +201,14 @@ def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
 
 
 def _write_checkpoint(path: Path, identity: dict, es, state: RunState) -> None:
-    write_json_atomic(path, {
-        "format": CHECKPOINT_FORMAT, "version": CHECKPOINT_VERSION, **identity,
-        "state": dataclasses.asdict(state),
-        "cma": base64.b64encode(pickle.dumps((es, np.random.get_state()))).decode("ascii"),
+    write_json_atomic(path, checkpoint_doc(identity, es, state))
+
+
+def _new_es(settings: EvolutionSettings, genome: Genome, budget: Budget) -> cma.CMAEvolutionStrategy:
+    return cma.CMAEvolutionStrategy(genome.initial(), settings.sigma0, {
+        "bounds": [0.0, 1.0], "popsize": settings.popsize, "seed": settings.seed,
+        "maxiter": budget.generations, "verbose": -9, "verb_log": 0, "verb_disp": 0,
     })
-
-
-def _load_checkpoint(path: Path, identity: dict):
-    try:
-        doc = json.loads(path.read_text(encoding="utf-8"))
-    except (OSError, json.JSONDecodeError) as exc:
-        raise ValueError(f"--resume: cannot read the checkpoint {path} ({exc})") from None
-    if doc.get("format") != CHECKPOINT_FORMAT or doc.get("version") != CHECKPOINT_VERSION:
-        raise ValueError(f"--resume: {path} is not a spinalcpg evolve checkpoint (version {CHECKPOINT_VERSION})")
-    for key, value in identity.items():
-        if doc.get(key) != value:
-            raise ValueError(f"--resume: the checkpoint {path} was written with other {key}; "
-                             f"run with the same options or without --resume")
-    es, numpy_state = pickle.loads(base64.b64decode(doc["cma"]))
-    np.random.set_state(numpy_state)  # cma samples from numpy's global generator
-    return es, RunState(**doc["state"])
 
 
 def _write_best(path: Path, settings: EvolutionSettings, genome: Genome, state: RunState, budget: Budget,
@@ -275,6 +244,4 @@ def _write_best(path: Path, settings: EvolutionSettings, genome: Genome, state: 
 
 
 def _bar(total: int, initial: int, robot: str):
-    from tqdm import tqdm
-
-    return tqdm(total=total, initial=initial, desc=f"evolve {robot}", unit="gen", smoothing=0.3)
+    return progress_bar(total=total, initial=initial, desc=f"evolve {robot}", unit="gen", smoothing=0.3)
