@@ -11,6 +11,8 @@ import argparse
 import importlib
 import sys
 
+from spinalcpg.progress import draw_always
+
 #: command name -> module (in this package) that implements it.
 COMMANDS: dict[str, str] = {
     "walk": "walk",
@@ -22,6 +24,29 @@ COMMANDS: dict[str, str] = {
 }
 
 EXIT_USAGE = 2
+#: Options whose value may start with '-' (a negative first coordinate: ``--ball -3,4.5``).
+NEGATIVE_VALUE_OPTIONS: tuple[str, ...] = ("--ball",)
+
+
+def join_negative_values(argv: list[str]) -> list[str]:
+    """``[..., "--ball", "-3,4.5", ...]`` -> ``[..., "--ball=-3,4.5", ...]``.
+
+    argparse takes a value that starts with '-' and is not a plain negative
+    number for an option; for the options of :data:`NEGATIVE_VALUE_OPTIONS` such
+    a value (a digit or '.' after the '-') is joined to its option.
+    """
+    out: list[str] = []
+    i = 0
+    while i < len(argv):
+        arg = argv[i]
+        nxt = argv[i + 1] if i + 1 < len(argv) else ""
+        if arg in NEGATIVE_VALUE_OPTIONS and len(nxt) > 1 and nxt[0] == "-" and (nxt[1].isdigit() or nxt[1] == "."):
+            out.append(f"{arg}={nxt}")
+            i += 2
+        else:
+            out.append(arg)
+            i += 1
+    return out
 
 
 def build_parser() -> argparse.ArgumentParser:
@@ -41,16 +66,21 @@ def build_parser() -> argparse.ArgumentParser:
                 continue  # command not built in this version
             raise
         mod.add_parser(sub)
+    for command in sub.choices.values():
+        command.add_argument("--progress", action="store_true",
+                             help="draw progress bars even when stderr is not a terminal (default: only on one)")
     return parser
 
 
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
-    args = parser.parse_args(argv)
+    args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None else list(argv)))
+    draw_always(args.progress)
     try:
         return int(args.run(args) or 0)
     except (ValueError, RuntimeError, OSError) as exc:
-        print(f"spinalcpg {args.command}: error: {exc}", file=sys.stderr)
+        message = "; ".join(line.strip() for line in str(exc).splitlines() if line.strip())
+        print(f"spinalcpg {args.command}: error: {message}", file=sys.stderr)
         return EXIT_USAGE
     except KeyboardInterrupt:
         print(f"spinalcpg {args.command}: interrupted", file=sys.stderr)

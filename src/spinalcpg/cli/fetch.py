@@ -33,7 +33,7 @@ def add_parser(sub) -> None:
     add_robot_options(p, seconds=FETCH_SECONDS)
     p.add_argument("--ball", required=True, metavar="X,Y",
                    help="where the ball rests (m, world; the robot starts at the origin facing +x); "
-                        "write --ball=-3,2 when X is negative")
+                        "e.g. --ball -3,2")
     p.add_argument("--no-brake", action="store_true", help="walk at full amplitude (no proximity brake)")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="gait diagram and traces of the run")
     p.set_defaults(run=run)

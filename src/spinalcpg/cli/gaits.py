@@ -13,6 +13,7 @@ import argparse
 
 from spinalcpg.cli.common import build, result_json, write_json
 from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.progress import progress_bar
 from spinalcpg.sim.rollout import run_rollout
 
 ROBOT = "go2"
@@ -37,10 +38,8 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from tqdm import tqdm
-
     results, sources = {}, {}
-    for gait in tqdm(GAITS, desc="gaits", unit="gait"):
+    for gait in progress_bar(GAITS, desc="gaits", unit="gait"):
         body, cpg, sources[gait] = build(ROBOT, gait, None, args.variant)
         results[gait] = run_rollout(body, cpg, args.seconds, args.seed, perturbation=args.perturbation,
                                     record=True)

@@ -8,10 +8,9 @@ from __future__ import annotations
 import argparse
 import contextlib
 
-from tqdm import tqdm
-
 from spinalcpg.cli.common import add_robot_options, build, print_summary, result_json, write_json
 from spinalcpg.cpg.drive import Drive
+from spinalcpg.progress import progress_bar
 from spinalcpg.sim.rollout import run_rollout
 
 
@@ -44,7 +43,7 @@ def run(args) -> int:
     results = []
     seeds = range(args.seed, args.seed + args.seeds)
     if args.seeds > 1:  # one bar over the seeds; a bar inside a rollout only for a single long one
-        seeds = tqdm(seeds, desc=f"{body.name} walk", unit="seed")
+        seeds = progress_bar(seeds, desc=f"{body.name} walk", unit="seed")
     with video or contextlib.nullcontext():
         for seed in seeds:
             first = seed == args.seed

@@ -180,9 +180,9 @@ def check_layout(body: MujocoBody, cpg: SpinalCPG) -> None:
 
 
 def _progress_bar(total: int, name: str):
-    from tqdm import tqdm
+    from spinalcpg.progress import progress_bar
 
-    return tqdm(total=total, desc=f"{name} rollout", unit="step", smoothing=0.1)
+    return progress_bar(total=total, desc=f"{name} rollout", unit="step")
 
 
 class _Recorder:
