@@ -24,7 +24,7 @@ def check_output_path(name: str, path: str | PathLike, suffixes: tuple[str, ...]
     """``path`` as a Path, or ValueError naming ``name`` (an option or argument).
 
     It must be non-empty, not a folder, end in one of ``suffixes`` (case-insensitive;
-    any suffix when empty), and its folder must exist. Nothing is created.
+    any suffix when empty), and its folder must exist and be writable. Nothing is created.
     """
     text = os.fspath(path)
     if not isinstance(text, str) or not text.strip():
@@ -36,6 +36,8 @@ def check_output_path(name: str, path: str | PathLike, suffixes: tuple[str, ...]
         raise ValueError(f"{name} must be a file, not a folder, got {text!r}")
     if not target.parent.is_dir():
         raise ValueError(f"{name}: the folder {str(target.parent)!r} of {text!r} does not exist")
+    if not os.access(target.parent, os.W_OK | os.X_OK):
+        raise ValueError(f"{name}: the folder {str(target.parent)!r} of {text!r} is not writable")
     return Path(text)
 
 

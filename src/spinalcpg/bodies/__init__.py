@@ -12,6 +12,8 @@ name            model                                    command layout
 
 from __future__ import annotations
 
+import dataclasses
+
 from spinalcpg.bodies.base import BodyState, MujocoBody
 
 ROBOTS: tuple[str, ...] = ("go2", "dm-quadruped")
@@ -27,22 +29,43 @@ def make_body(robot: str, profile: dict | None = None, **kwargs) -> MujocoBody:
         **kwargs: further arguments of the adapter's constructor.
 
     Raises:
-        ValueError: for an unknown robot name or a bad profile field.
+        ValueError: for an unknown robot name or a bad profile field (see :func:`make_profile`).
     """
-    if robot == "go2":
-        from spinalcpg.bodies.go2 import Go2Body as body_class
-        from spinalcpg.bodies.go2 import Go2Profile as profile_class
-    elif robot == "dm-quadruped":
-        from spinalcpg.bodies.dm_quadruped import DmQuadrupedBody as body_class
-        from spinalcpg.bodies.dm_quadruped import DmQuadrupedProfile as profile_class
-    else:
-        raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+    body_class, _ = _classes(robot)
     if profile is not None:
-        try:
-            kwargs["profile"] = profile_class(**profile)
-        except TypeError as exc:
-            raise ValueError(f"bad {robot} body profile {profile!r}: {exc}") from None
+        kwargs["profile"] = make_profile(robot, profile)
     return body_class(**kwargs)
 
 
-__all__ = ["ROBOTS", "BodyState", "MujocoBody", "make_body"]
+def make_profile(robot: str, profile: dict):
+    """The profile object of ``robot`` from a dict of its fields (no model is loaded).
+
+    Raises:
+        ValueError: for an unknown robot, a profile that is not a dict, an unknown field,
+            or a bad value (numbers only; booleans and strings are refused). The message
+            starts with the field's name.
+    """
+    _, profile_class = _classes(robot)
+    if not isinstance(profile, dict):
+        raise ValueError(f"body_profile must be an object of the {robot} profile's fields, got {profile!r}")
+    names = [f.name for f in dataclasses.fields(profile_class)]
+    unknown = sorted(set(profile) - set(names))
+    if unknown:
+        raise ValueError(f"{unknown[0]} is not a field of the {robot} body profile (fields: {', '.join(names)})")
+    return profile_class(**profile)
+
+
+def _classes(robot: str):
+    """(body class, profile class) of ``robot``."""
+    if robot == "go2":
+        from spinalcpg.bodies.go2 import Go2Body, Go2Profile
+
+        return Go2Body, Go2Profile
+    if robot == "dm-quadruped":
+        from spinalcpg.bodies.dm_quadruped import DmQuadrupedBody, DmQuadrupedProfile
+
+        return DmQuadrupedBody, DmQuadrupedProfile
+    raise ValueError(f"robot must be one of {list(ROBOTS)}, got {robot!r}")
+
+
+__all__ = ["ROBOTS", "BodyState", "MujocoBody", "make_body", "make_profile"]

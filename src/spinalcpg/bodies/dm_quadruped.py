@@ -166,10 +166,9 @@ class DmQuadrupedProfile:
         }
         for f in fields(self):
             raw = getattr(self, f.name)
-            try:
-                value = float(raw)
-            except (TypeError, ValueError):
-                raise ValueError(f"{f.name} must be a number, got {raw!r}") from None
+            if isinstance(raw, (bool, np.bool_)) or not isinstance(raw, (int, float, np.integer, np.floating)):
+                raise ValueError(f"{f.name} must be a number, got {raw!r}")
+            value = float(raw)
             if not np.isfinite(value):
                 raise ValueError(f"{f.name} must be finite, got {raw!r}")
             object.__setattr__(self, f.name, value)

@@ -54,17 +54,22 @@ _BASE_SIGN = {"abd": 1.0, "hip": 1.0, "knee": -1.0}
 
 
 def _triple(name: str, value: object) -> tuple[float, float, float]:
-    """``value`` as a (abd, hip, knee) float triple; a scalar applies to all three."""
-    if np.isscalar(value):
-        out = (float(value),) * 3  # type: ignore[arg-type]
-    else:
-        try:
-            out = tuple(float(v) for v in value)  # type: ignore[union-attr]
-        except (TypeError, ValueError):
-            raise ValueError(f"{name} must be a number or 3 numbers, got {value!r}") from None
-        if len(out) != 3:
-            raise ValueError(f"{name} must be a number or 3 numbers (abd, hip, knee), got {value!r}")
-    return out  # type: ignore[return-value]
+    """``value`` as a (abd, hip, knee) float triple; a scalar applies to all three.
+
+    Each must be a number: strings and booleans are refused (ValueError naming ``name``).
+    """
+    items = (value,) * 3 if np.isscalar(value) else value
+    try:
+        items = tuple(items)  # type: ignore[arg-type]
+    except TypeError:
+        items = ()
+    if len(items) != 3 or not all(_is_number(v) for v in items):
+        raise ValueError(f"{name} must be a number or 3 numbers (abd, hip, knee), got {value!r}")
+    return tuple(float(v) for v in items)  # type: ignore[return-value]
+
+
+def _is_number(value: object) -> bool:
+    return isinstance(value, (int, float, np.integer, np.floating)) and not isinstance(value, (bool, np.bool_))
 
 
 @dataclass(frozen=True)
@@ -108,11 +113,9 @@ class Go2Profile:
                         f"{name} must be in {bracket}{lo:g}, {hi:g}] (each of abd, hip, knee), "
                         f"got {getattr(self, name)!r}"
                     )
-        dt = self.control_dt
-        try:
-            dt = float(dt)
-        except (TypeError, ValueError):
-            raise ValueError(f"control_dt must be a number of seconds, got {self.control_dt!r}") from None
+        if not _is_number(self.control_dt):
+            raise ValueError(f"control_dt must be a number of seconds, got {self.control_dt!r}")
+        dt = float(self.control_dt)
         steps = dt / GO2_TIMESTEP
         if not np.isfinite(dt) or not 0.002 - 1e-12 <= dt <= 0.1 + 1e-12 or abs(steps - round(steps)) > 1e-6:
             raise ValueError(

@@ -8,8 +8,8 @@ import math
 
 import numpy as np
 
-from spinalcpg.atomic import write_json_atomic
-from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
+from spinalcpg.atomic import check_output_path, write_json_atomic
+from spinalcpg.bodies import ROBOTS, MujocoBody, make_body, make_profile
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import GAITS, gait_offsets
 from spinalcpg.cpg.io import load_cpg_config
@@ -38,9 +38,22 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
 
 def resolve_config(robot: str, gait: str | None, config_path: str | None,
                    variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
-    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
+    """The CPG config the options ask for, its metadata, and a one-line description of its origin.
+
+    A ``metadata.body_profile`` of a ``--config`` file is checked against ``robot``'s profile
+    here (ValueError naming the file and the field); ``--variant`` and ``--config`` exclude
+    each other.
+    """
     if config_path is not None:
+        if variant is not None:
+            raise ValueError(f"--variant {variant} names a shipped config: it and --config exclude each other")
         config, meta = load_cpg_config(config_path)
+        if "body_profile" in meta:
+            try:
+                make_profile(robot, meta["body_profile"])
+            except ValueError as exc:
+                field = str(exc).split(" ", 1)[0]
+                raise ValueError(f"{config_path}: field 'metadata.body_profile.{field}': {exc}") from None
         source = config_path
         if gait is not None:
             config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
@@ -53,6 +66,18 @@ def resolve_config(robot: str, gait: str | None, config_path: str | None,
     if "derived_from" in meta:
         source = f"shipped {meta['derived_from']} with {gait} offsets"
     return config, meta, source
+
+
+def check_outputs(args: argparse.Namespace, **suffixes: tuple[str, ...]) -> None:
+    """Refuse, before anything runs, each given output option ``args.<name>`` that cannot be written.
+
+    ``suffixes`` maps an attribute of ``args`` to the suffixes its file may have (empty: any);
+    an option left at None is skipped. ValueError names the option (``--name``).
+    """
+    for name, allowed in suffixes.items():
+        value = getattr(args, name)
+        if value is not None:
+            check_output_path(f"--{name.replace('_', '-')}", value, allowed)
 
 
 def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
@@ -78,6 +103,9 @@ def build(robot: str, gait: str | None, config_path: str | None, variant: str | 
     body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
     return body, make_cpg(body, config), source
 
+
+#: Suffixes of image files (--plot, gaits --out).
+IMAGE_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg")
 
 #: (key in RolloutResult.to_dict(), key in the JSON output, label, format)
 SUMMARY_ROWS = [

@@ -21,7 +21,7 @@ import argparse
 import sys
 
 from spinalcpg.bodies import make_body
-from spinalcpg.cli.common import resolve_config
+from spinalcpg.cli.common import check_outputs, resolve_config
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.evolution import (
@@ -76,6 +76,8 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     gait = args.gait or "trot"
+    args.checkpoint = args.checkpoint or f"{args.out}.checkpoint.json"
+    check_outputs(args, out=(), checkpoint=())
     if args.from_defaults:
         if args.config is not None:
             raise ValueError("--from-defaults and --config exclude each other")
@@ -90,7 +92,7 @@ def run(args) -> int:
     settings = EvolutionSettings(args.robot, gait, args.seconds, args.seeds, args.popsize, args.sigma, args.seed,
                                  args.perturbation, weights)
     budget = Budget(args.generations, args.minutes)
-    checkpoint = args.checkpoint or f"{args.out}.checkpoint.json"
+    checkpoint = args.checkpoint
     backend = make_backend(args.backend, args.workers, args.address)
     print(f"spinalcpg evolve: {args.robot} {gait} from {source}; {genome.size} genes, popsize {args.popsize}, "
           f"{args.seeds} x {args.seconds:g} s rollouts per genome, {args.backend} backend, "

@@ -13,7 +13,14 @@ from __future__ import annotations
 import argparse
 
 from spinalcpg.bodies.base import parse_ball_xy
-from spinalcpg.cli.common import add_robot_options, maneuvering_variant_for, resolve_config, write_json
+from spinalcpg.cli.common import (
+    IMAGE_SUFFIXES,
+    add_robot_options,
+    check_outputs,
+    maneuvering_variant_for,
+    resolve_config,
+    write_json,
+)
 from spinalcpg.tasks.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
 
 #: (FetchResult field, label, format)
@@ -41,6 +48,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     ball_xy = parse_ball_xy(args.ball, name="--ball")
+    check_outputs(args, json=(), plot=IMAGE_SUFFIXES)
     variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
     config, meta, source = resolve_config(args.robot, args.gait, args.config, variant)
     result = run_fetch(args.robot, ball_xy, config, seed=args.seed, seconds=args.seconds,
@@ -51,7 +59,7 @@ def run(args) -> int:
     x, y = result.ball_start_xy
     brake = "no brake" if args.no_brake else "proximity brake"
     print(f"spinalcpg fetch: {args.robot}, {gait}, ball at ({x:g}, {y:g}) m, {brake}, "
-          f"{args.seconds:g} s, seed {args.seed}; config: {source}")
+          f"{result.rollout.duration_s:g} s, seed {args.seed}; config: {source}")
     print_fetch(result)
     if args.plot is not None:
         from spinalcpg.viz.plots import plot_rollout

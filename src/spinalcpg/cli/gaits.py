@@ -11,7 +11,7 @@ from __future__ import annotations
 
 import argparse
 
-from spinalcpg.cli.common import build, result_json, write_json
+from spinalcpg.cli.common import IMAGE_SUFFIXES, build, check_outputs, result_json, write_json
 from spinalcpg.cpg.gaits import GAITS
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.rollout import run_rollout
@@ -38,6 +38,9 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    check_outputs(args, json=())
+    if args.out.lower() != "none":
+        check_outputs(args, out=IMAGE_SUFFIXES)
     results, sources = {}, {}
     for gait in progress_bar(GAITS, desc="gaits", unit="gait"):
         body, cpg, sources[gait] = build(ROBOT, gait, None, args.variant)

@@ -13,7 +13,7 @@ import argparse
 
 from tqdm import tqdm
 
-from spinalcpg.cli.common import maneuvering_variant_for, write_json
+from spinalcpg.cli.common import IMAGE_SUFFIXES, check_outputs, maneuvering_variant_for, write_json
 from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
 
 
@@ -36,6 +36,7 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
+    check_outputs(args, json=(), plot=IMAGE_SUFFIXES)
     variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")

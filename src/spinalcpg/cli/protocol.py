@@ -14,7 +14,7 @@ import argparse
 
 import numpy as np
 
-from spinalcpg.cli.common import build, result_json, write_json
+from spinalcpg.cli.common import build, check_outputs, result_json, write_json
 from spinalcpg.sim.rollout import run_rollout
 
 #: The reference project's published figures (Go2, 10 seeds, 250 s).
@@ -40,6 +40,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
+    check_outputs(args, json=())
     body, cpg, source = build("go2", args.gait, args.config)
     results = [
         run_rollout(body, cpg, args.seconds, seed, perturbation=args.perturbation,

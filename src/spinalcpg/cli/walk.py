@@ -8,10 +8,20 @@ from __future__ import annotations
 import argparse
 import contextlib
 
-from spinalcpg.cli.common import add_robot_options, build, print_summary, result_json, write_json
+from spinalcpg.cli.common import (
+    IMAGE_SUFFIXES,
+    add_robot_options,
+    build,
+    check_outputs,
+    print_summary,
+    result_json,
+    write_json,
+)
 from spinalcpg.cpg.drive import Drive
+from spinalcpg.params import check_number
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.rollout import run_rollout
+from spinalcpg.viz.video import VIDEO_SUFFIXES
 
 
 def add_parser(sub) -> None:
@@ -32,6 +42,8 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
+    check_number("--steering", args.steering, -1.0, 1.0)
+    check_outputs(args, json=(), plot=IMAGE_SUFFIXES, video=VIDEO_SUFFIXES)
     body, cpg, source = build(args.robot, args.gait, args.config, args.variant)
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
@@ -56,7 +68,7 @@ def run(args) -> int:
                 on_step=video if first else None,
             ))
     gait = args.gait or "trot"
-    title = (f"spinalcpg walk: {body.name}, {gait}, {args.seconds:g} s, "
+    title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "
              f"seed{'s' if args.seeds > 1 else ''} {args.seed}"
              f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}")
     print_summary(title, results)

@@ -10,6 +10,7 @@ from __future__ import annotations
 
 import multiprocessing
 import os
+import socket
 from collections.abc import Callable, Sequence
 from concurrent.futures import ProcessPoolExecutor
 
@@ -63,7 +64,8 @@ class RayBackend:
         num_cpus: CPUs of a local instance (ignored with an address); None = all.
 
     Raises:
-        RuntimeError: if Ray is not installed.
+        ValueError: an address that is not ``host:port``, ``ray://host:port`` or ``"auto"``.
+        RuntimeError: if Ray is not installed, or nothing answers at the address.
     """
 
     def __init__(self, address: str | None = None, num_cpus: int | None = None) -> None:
@@ -74,6 +76,8 @@ class RayBackend:
         self._ray = ray
         self._started = not ray.is_initialized()
         if self._started:
+            if address and address != "auto":
+                check_reachable(address)
             kwargs = {"address": address} if address else {"num_cpus": num_cpus}
             ray.init(include_dashboard=False, log_to_driver=False, **kwargs)
         self.workers = int(ray.cluster_resources().get("CPU", 1))
@@ -94,6 +98,28 @@ class RayBackend:
     def close(self) -> None:
         if self._started:
             self._ray.shutdown()
+
+
+#: Seconds to wait for a Ray cluster's port to answer before refusing the address.
+CONNECT_TIMEOUT_S = 5.0
+
+
+def check_reachable(address: str) -> None:
+    """Refuse in one line, within :data:`CONNECT_TIMEOUT_S`, a Ray ``address`` where no server listens
+    (instead of Ray's minutes of retries and warnings).
+
+    Raises:
+        ValueError: ``address`` is not ``host:port`` or ``ray://host:port`` (port 1..65535).
+        RuntimeError: nothing accepts a TCP connection there.
+    """
+    host, _, port = address.removeprefix("ray://").rpartition(":")
+    if not host or not port.isdigit() or not 1 <= int(port) <= 65535:
+        raise ValueError(f"--address must be host:port, ray://host:port or auto, got {address!r}")
+    try:
+        socket.create_connection((host.strip("[]"), int(port)), timeout=CONNECT_TIMEOUT_S).close()
+    except OSError as exc:
+        raise RuntimeError(f"--address {address}: no Ray cluster answers there "
+                           f"({exc.strerror or type(exc).__name__})") from None
 
 
 def make_backend(name: str, workers: int | None = None, address: str | None = None):

@@ -45,10 +45,15 @@ def cpg_only_speed(body: MujocoBody, cpg: SpinalCPG, seed: int = 0, perturbation
 
 
 def check_command(command, n: int, name: str = "actor command") -> np.ndarray:
-    """``command`` as a float array of shape (n,), clipped to [-1, 1]; ValueError if it is not finite."""
-    out = np.asarray(command, dtype=float).reshape(-1)
+    """``command`` as a float array of shape exactly (n,), clipped to [-1, 1]; ValueError naming
+    ``name`` if it has another shape (no reshaping: (n, 1) or (1, n) are refused), is not
+    numeric or not finite."""
+    try:
+        out = np.asarray(command, dtype=float)
+    except (TypeError, ValueError):
+        raise ValueError(f"{name} must be {n} numbers, got {type(command).__name__}") from None
     if out.shape != (n,):
-        raise ValueError(f"{name} must have shape ({n},), got {np.shape(command)}")
+        raise ValueError(f"{name} must have shape ({n},), got {out.shape}")
     if not np.all(np.isfinite(out)):
         raise ValueError(f"{name} must be finite, got {out}")
     return np.minimum(np.maximum(out, -1.0), 1.0)

@@ -19,6 +19,7 @@ the same way (:func:`~spinalcpg.gating.actor_gate.cpg_only_speed`, seed of the r
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -102,7 +103,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     Args:
         robot: ``"go2"`` or ``"dm-quadruped"``.
         actor: a name from :data:`ACTORS` or an :class:`Actor`.
-        steps: control steps, >= rows (rounded down to a multiple of ``rows``).
+        steps: control steps, >= rows and >= one evidence window of the gate (1 s of control
+            steps; rounded down to a multiple of ``rows``).
         seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed
             measurement and the actor.
         perturbation: start perturbation 0..1 of every (re)start.
@@ -123,6 +125,10 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < rows:
         raise ValueError(f"steps must be an integer >= rows ({rows}), got {steps!r}")
     body, cpg, _ = build(robot, gait, config_path, variant)
+    window = math.ceil(CompetenceEstimator.window_s / body.control_dt - 1e-9)
+    if steps < window:
+        raise ValueError(f"steps must cover at least one evidence window of the competence gate "
+                         f"({window} control steps of {body.control_dt:g} s on {body.name}), got {steps!r}")
     agent = make_actor(actor, body.n_commands, body.control_dt, seed) if isinstance(actor, str) else actor
     name = actor if isinstance(actor, str) else type(actor).__name__
     cpg_speed = cpg_only_speed(body, cpg, seed, perturbation)

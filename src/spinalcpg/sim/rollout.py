@@ -86,7 +86,8 @@ def run_rollout(
     Args:
         body: a body adapter (reset here).
         cpg: the CPG (reset here); its layout must match the body's.
-        seconds: simulated duration (s), > 0; rounded to whole control steps.
+        seconds: simulated duration (s), at least one control period; rounded to whole
+            control steps (``result.duration_s`` is the time that ran).
         seed: seeds the start perturbation (and any later reset's).
         descending: fixed modulation, or a function of the state giving it each step.
         motor: optional ``(state, cpg_command) -> command`` (an actor and gate);
@@ -117,7 +118,9 @@ def run_rollout(
         )
     check_layout(body, cpg)
     rng = np.random.default_rng(seed)
-    n_steps = max(1, int(round(seconds / body.control_dt)))
+    n_steps = int(round(seconds / body.control_dt))
+    if n_steps < 1:
+        raise ValueError(f"seconds must be at least one control period ({body.control_dt:g} s), got {seconds!r}")
     fixed = descending if isinstance(descending, Drive) else None
     step_cpg = cpg.compute_tendon if body.layout == "tendons" else cpg.compute
     recorder = _Recorder(n_steps, body.n_commands) if record else None
