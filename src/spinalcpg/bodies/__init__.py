@@ -14,6 +14,7 @@ name            model                                    command layout
 
 from __future__ import annotations
 
+import dataclasses
 from typing import TYPE_CHECKING
 
 from spinalcpg.bodies.registry import ROBOTS, Robot, get_robot, robot_names
@@ -26,17 +27,19 @@ def make_profile(robot: str, profile: dict | None = None):
     """The profile dataclass of ``robot`` from a dict of its fields (its defaults for None).
 
     Raises:
-        ValueError: for an unknown robot, an unknown field, or a bad value (naming it).
+        ValueError: for an unknown robot, a profile that is not a dict, an unknown field, or a bad
+            value (numbers only; booleans and strings are refused). The message starts with the field's name.
     """
     profile_type = get_robot(robot).profile_type
     if profile is None:
         return profile_type()
     if not isinstance(profile, dict):
-        raise ValueError(f"the {robot} body profile must be a dict of fields, got {profile!r}")
-    try:
-        return profile_type(**profile)
-    except TypeError as exc:
-        raise ValueError(f"bad {robot} body profile {profile!r}: {exc}") from None
+        raise ValueError(f"body_profile must be an object of the {robot} profile's fields, got {profile!r}")
+    names = [f.name for f in dataclasses.fields(profile_type)]
+    unknown = sorted(set(profile) - set(names))
+    if unknown:
+        raise ValueError(f"{unknown[0]} is not a field of the {robot} body profile (fields: {', '.join(names)})")
+    return profile_type(**profile)
 
 
 def make_body(robot: str, profile: dict | None = None, **kwargs) -> MujocoBody:
@@ -50,7 +53,7 @@ def make_body(robot: str, profile: dict | None = None, **kwargs) -> MujocoBody:
             scene, see :mod:`spinalcpg.scenes`).
 
     Raises:
-        ValueError: for an unknown robot name or a bad profile field.
+        ValueError: for an unknown robot name or a bad profile field (see :func:`make_profile`).
     """
     return get_robot(robot).body_type(profile=make_profile(robot, profile), **kwargs)
 

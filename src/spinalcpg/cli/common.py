@@ -7,9 +7,9 @@ import math
 
 import numpy as np
 
+from spinalcpg.atomic import check_output_path, write_json_atomic
 from spinalcpg.bodies import ROBOTS
 from spinalcpg.cpg.gaits import GAITS
-from spinalcpg.cpg.io import write_json_atomic
 from spinalcpg.presets import maneuvering_variant
 from spinalcpg.sim.metrics import RolloutResult
 
@@ -32,6 +32,18 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
 
 
+def check_outputs(args: argparse.Namespace, **suffixes: tuple[str, ...]) -> None:
+    """Refuse, before anything runs, each given output option ``args.<name>`` that cannot be written.
+
+    ``suffixes`` maps an attribute of ``args`` to the suffixes its file may have (empty: any);
+    an option left at None is skipped. ValueError names the option (``--name``).
+    """
+    for name, allowed in suffixes.items():
+        value = getattr(args, name)
+        if value is not None:
+            check_output_path(f"--{name.replace('_', '-')}", value, allowed)
+
+
 def maneuvering_variant_for(args) -> str | None:
     """``--variant``, or, without ``--variant`` and ``--config``, the robot's maneuvering variant
     (:func:`spinalcpg.presets.maneuvering_variant`): what ``fetch`` and ``learn`` run by default."""
@@ -39,6 +51,9 @@ def maneuvering_variant_for(args) -> str | None:
         return args.variant
     return maneuvering_variant(args.robot, args.gait or "trot")
 
+
+#: Suffixes of image files (--plot, gaits --out).
+IMAGE_SUFFIXES: tuple[str, ...] = (".png", ".pdf", ".svg")
 
 #: (key in RolloutResult.to_dict(), key in the JSON output, label, format)
 SUMMARY_ROWS = [

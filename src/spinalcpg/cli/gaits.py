@@ -11,9 +11,10 @@ from __future__ import annotations
 
 import argparse
 
-from spinalcpg.cli.common import result_json, write_json
+from spinalcpg.cli.common import IMAGE_SUFFIXES, check_outputs, result_json, write_json
 from spinalcpg.cpg.gaits import GAITS
 from spinalcpg.presets import build
+from spinalcpg.progress import progress_bar
 from spinalcpg.sim.rollout import run_rollout
 
 ROBOT = "go2"
@@ -38,10 +39,11 @@ def add_parser(sub) -> None:
 
 
 def run(args) -> int:
-    from tqdm import tqdm
-
+    check_outputs(args, json=())
+    if args.out.lower() != "none":
+        check_outputs(args, out=IMAGE_SUFFIXES)
     results, sources = {}, {}
-    for gait in tqdm(GAITS, desc="gaits", unit="gait"):
+    for gait in progress_bar(GAITS, desc="gaits", unit="gait"):
         body, cpg, sources[gait] = build(ROBOT, gait, None, args.variant)
         results[gait] = run_rollout(body, cpg, args.seconds, args.seed, perturbation=args.perturbation,
                                     record=True)

@@ -19,6 +19,7 @@ the same way (:func:`~spinalcpg.gating.actor_gate.cpg_only_speed`, seed of the r
 
 from __future__ import annotations
 
+import math
 from dataclasses import asdict, dataclass, field
 
 import numpy as np
@@ -26,10 +27,12 @@ import numpy as np
 from spinalcpg.actors.base import Actor
 from spinalcpg.actors.simple import CPGCopyActor, RandomActor, ZeroActor
 from spinalcpg.actors.snn import SpikingActor
+from spinalcpg.atomic import save_figure
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord
 from spinalcpg.gating.competence import CompetenceEstimator
 from spinalcpg.presets import build
+from spinalcpg.progress import progress_bar
 from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
@@ -102,7 +105,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     Args:
         robot: ``"go2"``, ``"dm-quadruped"`` or ``"ant"``.
         actor: a name from :data:`ACTORS` or an :class:`Actor`.
-        steps: control steps, >= rows (rounded down to a multiple of ``rows``).
+        steps: control steps, >= rows and >= one evidence window of the gate (1 s of control
+            steps; rounded down to a multiple of ``rows``).
         seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed
             measurement and the actor.
         perturbation: start perturbation 0..1 of every (re)start.
@@ -121,13 +125,17 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     if isinstance(steps, bool) or not isinstance(steps, (int, np.integer)) or steps < rows:
         raise ValueError(f"steps must be an integer >= rows ({rows}), got {steps!r}")
     body, cpg, _ = build(robot, gait, config_path, variant)
+    window = math.ceil(CompetenceEstimator.window_s / body.control_dt - 1e-9)
+    if steps < window:
+        raise ValueError(f"steps must cover at least one evidence window of the competence gate "
+                         f"({window} control steps of {body.control_dt:g} s on {body.name}), got {steps!r}")
     agent = make_actor(actor, body.n_commands, body.control_dt, seed) if isinstance(actor, str) else actor
     name = actor if isinstance(actor, str) else type(actor).__name__
     cpg_speed = cpg_only_speed(body, cpg, seed, perturbation)
     gate = ActorGate(CompetenceEstimator(TARGET_SPEED_FRACTION * cpg_speed, body.control_dt))
     gated = GatedMotor(agent, cpg, body, gate)
     per_row = int(steps) // rows
-    bar = _bar(per_row * rows, f"{body.name} learn ({name})") if progress else None
+    bar = progress_bar(total=per_row * rows, desc=f"{body.name} learn ({name})", unit="step") if progress else None
     motor = _ProgressMotor(gated, gate, bar)
 
     table: list[dict] = []
@@ -194,12 +202,6 @@ def _row(i: int, per_row: int, result: RolloutResult, gate: ActorGate) -> dict:
     }
 
 
-def _bar(total: int, desc: str):
-    from tqdm import tqdm
-
-    return tqdm(total=total, desc=desc, unit="step", smoothing=0.1)
-
-
 ROW_HEADER = (f"{'step':>8s} {'time s':>8s} {'competence':>10s} {'CPG w':>6s} {'agree':>6s} "
               f"{'speed m/s':>9s} {'falls':>5s}")
 
@@ -242,5 +244,5 @@ def plot_learning_curve(result: LearningResult, path: str, title: str | None = N
     bottom.legend(loc="lower right", fontsize=8)
     fig.suptitle(title or f"{result.robot}: {result.actor} actor behind the competence gate (seed {result.seed})")
     fig.tight_layout()
-    fig.savefig(path, dpi=120)
+    save_figure(fig, path, dpi=120)
     plt.close(fig)

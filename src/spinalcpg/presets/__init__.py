@@ -16,7 +16,7 @@ import dataclasses
 from importlib import resources
 from pathlib import Path
 
-from spinalcpg.bodies import ROBOTS, MujocoBody, make_body
+from spinalcpg.bodies import ROBOTS, MujocoBody, make_body, make_profile
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config
@@ -83,10 +83,23 @@ def maneuvering_variant(robot: str, gait: str = "trot") -> str | None:
 
 def resolve_config(robot: str, gait: str | None, config_path: str | None,
                    variant: str | None = None) -> tuple[SpinalCPGConfig, dict, str]:
-    """The CPG config the options ask for, its metadata, and a one-line description of its origin."""
+    """The CPG config the options ask for, its metadata, and a one-line description of its origin.
+
+    A ``metadata.body_profile`` of a ``config_path`` file is checked against ``robot``'s profile
+    here (ValueError naming the file and the field); ``variant`` and ``config_path`` exclude
+    each other.
+    """
     if config_path is not None:
+        if variant is not None:
+            raise ValueError(f"--variant {variant} names a shipped config: it and --config exclude each other")
         config, meta = load_cpg_config(config_path)
-        source = config_path
+        if "body_profile" in meta:
+            try:
+                make_profile(robot, meta["body_profile"])
+            except ValueError as exc:
+                field = str(exc).split(" ", 1)[0]
+                raise ValueError(f"{config_path}: field 'metadata.body_profile.{field}': {exc}") from None
+        source = str(config_path)
         if gait is not None:
             config = dataclasses.replace(config, phase_offsets=tuple(gait_offsets(gait).tolist()))
             source += f" with {gait} offsets"

@@ -83,7 +83,8 @@ def run_rollout(
     Args:
         body: a body adapter (reset here).
         cpg: the CPG (reset here); its layout must match the body's.
-        seconds: simulated duration (s), > 0; rounded to whole control steps.
+        seconds: simulated duration (s), at least one control period; rounded to whole
+            control steps (``result.duration_s`` is the time that ran).
         seed: seeds the start perturbation (and any later reset's).
         descending: fixed modulation, or a function of the state giving it each step.
         motor: optional ``(state, cpg_command) -> command`` (an actor and gate);
@@ -125,7 +126,9 @@ def run_rollout(
         stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s)
     loop = ControlLoop(body, stages)
     rng = np.random.default_rng(seed)
-    n_steps = max(1, int(round(seconds / body.control_dt)))
+    n_steps = int(round(seconds / body.control_dt))
+    if n_steps < 1:
+        raise ValueError(f"seconds must be at least one control period ({body.control_dt:g} s), got {seconds!r}")
     recorder = _Recorder(n_steps, body.n_commands) if record else None
     weight_of = getattr(motor, "cpg_weight", None) is not None
 
@@ -178,9 +181,9 @@ def run_rollout(
 
 
 def _progress_bar(total: int, name: str):
-    from tqdm import tqdm
+    from spinalcpg.progress import progress_bar
 
-    return tqdm(total=total, desc=f"{name} rollout", unit="step", smoothing=0.1)
+    return progress_bar(total=total, desc=f"{name} rollout", unit="step")
 
 
 class _Recorder:
