@@ -21,8 +21,8 @@ from spinalcpg.evolution import (  # noqa: E402
     make_backend,
     make_genome,
 )
-from spinalcpg.evolution.backends import SerialBackend  # noqa: E402
 from spinalcpg.evolution.search import generation_seeds  # noqa: E402
+from spinalcpg.parallel import SerialBackend  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
 
 GO2_PROFILE = {"kp": [150.0] * 3, "kd": [2.5] * 3, "control_dt": 0.01, "joint_scale": [0.3, 0.6, 0.6]}

@@ -231,7 +231,7 @@ def stubbed(monkeypatch):
     """The simulation entry points of every verb replaced by :func:`_accept`; the Go2 model loaded once."""
     import spinalcpg.bodies.go2 as go2
     import spinalcpg.cli.evolve as cli_evolve
-    from spinalcpg.evolution import backends
+    from spinalcpg import parallel as backends
 
     spec = go2.go2_spec()
     monkeypatch.setattr(go2, "go2_spec", lambda: spec.copy())

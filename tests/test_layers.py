@@ -7,7 +7,7 @@ import spinalcpg
 
 #: Layers from the bottom up; a module may import its own package and any package of a lower layer.
 LAYERS: tuple[tuple[str, ...], ...] = (
-    ("conventions", "params", "atomic", "progress"),
+    ("conventions", "params", "atomic", "progress", "parallel"),
     ("cpg",),
     ("bodies",),
     ("scenes",),

@@ -280,6 +280,14 @@ class MujocoBody:
                     out[leg] += max(wrench[0], 1e-9)  # touching counts, even at zero force
         return out
 
+    def other_ground_contact(self) -> bool:
+        """Whether any robot geom other than a foot (a shin, a knee, the trunk) touches the ground now."""
+        floor, feet = self._floor_geoms, self._foot_leg
+        for a, b in self.data.contact.geom[: self.data.ncon].tolist():
+            if (a in floor and b not in floor and b not in feet) or (b in floor and a not in floor and a not in feet):
+                return True
+        return False
+
     # -- for subclasses ---------------------------------------------------------------
     def _reset_pose(self) -> None:
         raise NotImplementedError

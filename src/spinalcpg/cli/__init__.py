@@ -21,6 +21,7 @@ COMMANDS: dict[str, str] = {
     "fetch": "fetch",
     "learn": "learn",
     "gaits": "gaits",
+    "robustness": "robustness",
 }
 
 EXIT_USAGE = 2

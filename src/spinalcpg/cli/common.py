@@ -32,6 +32,36 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
     parser.add_argument("--json", default=None, metavar="FILE", help="write the result as JSON")
 
 
+def add_condition_options(parser: argparse.ArgumentParser) -> None:
+    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (see tasks.walk.Conditions)."""
+    parser.add_argument("--terrain", default="flat",
+                        help="flat, boxes:H, rough:H, slope:DEG or stairs:H (H in m; default flat)")
+    parser.add_argument("--kick", type=float, default=0.0, metavar="MPS",
+                        help="lateral velocity kicks of MPS m/s every 3 s, alternating sides (default 0: none)")
+    parser.add_argument("--friction", type=float, default=None, metavar="MU",
+                        help="ground sliding friction 0.05..3 (default: the model's)")
+    parser.add_argument("--payload", type=float, default=0.0, metavar="KG", help="mass on the trunk (kg, default 0)")
+    parser.add_argument("--start", default="upright", choices=("upright", "random"),
+                        help="start standing, or in a random orientation as dm_control's tasks (default upright)")
+    parser.add_argument("--feedback-delay", type=float, default=0.0, metavar="S",
+                        help="sensory delay of every control stage (s, 0..1, default 0)")
+    parser.add_argument("--reflexes", default="default", metavar="LIST",
+                        help="all, none, default or names: load, stumble, posture, support, righting "
+                             "(default: default)")
+
+
+def conditions_from(args: argparse.Namespace, steering: float = 0.0):
+    """The :class:`~spinalcpg.tasks.walk.Conditions` the options ask for (ValueError naming a bad one)."""
+    from spinalcpg.tasks.walk import Conditions
+
+    try:
+        return Conditions(terrain=args.terrain, kick_mps=args.kick, friction=args.friction, payload_kg=args.payload,
+                          start=args.start, feedback_delay_s=args.feedback_delay, reflexes=args.reflexes,
+                          steering=steering)
+    except ValueError as exc:
+        raise ValueError(f"bad condition option: {exc}") from None
+
+
 def check_outputs(args: argparse.Namespace, **suffixes: tuple[str, ...]) -> None:
     """Refuse, before anything runs, each given output option ``args.<name>`` that cannot be written.
 

@@ -33,7 +33,7 @@ from spinalcpg.evolution import (
     make_genome,
     profile_dict,
 )
-from spinalcpg.evolution.backends import BACKENDS
+from spinalcpg.parallel import BACKENDS
 from spinalcpg.presets import resolve_config
 
 

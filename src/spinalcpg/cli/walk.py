@@ -1,6 +1,9 @@
 """``spinalcpg walk``: the main job. A robot walks with the CPG; prints a summary.
 
-With no options the Go2 trots for 20 s with the shipped configuration.
+With no options the Go2 trots for 20 s on flat ground with the shipped
+configuration and the default reflexes. The condition options (``--terrain``,
+``--kick``, ``--friction``, ``--payload``, ``--start``, ``--feedback-delay``,
+``--reflexes``) test it; each seed lays out a random terrain anew.
 """
 
 from __future__ import annotations
@@ -10,17 +13,17 @@ import contextlib
 
 from spinalcpg.cli.common import (
     IMAGE_SUFFIXES,
+    add_condition_options,
     add_robot_options,
     check_outputs,
+    conditions_from,
     print_summary,
     result_json,
     write_json,
 )
-from spinalcpg.cpg.drive import Drive
 from spinalcpg.params import check_number
-from spinalcpg.presets import build
 from spinalcpg.progress import progress_bar
-from spinalcpg.sim.rollout import run_rollout
+from spinalcpg.tasks.walk import run_walk, walker_for
 from spinalcpg.viz.video import VIDEO_SUFFIXES
 
 
@@ -28,6 +31,7 @@ def add_parser(sub) -> None:
     p = sub.add_parser("walk", help="walk a robot with the CPG and print a summary",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     add_robot_options(p, seconds=20.0)
+    add_condition_options(p)
     p.add_argument("--steering", type=float, default=0.0, help="-1..1, + turns right (default 0)")
     p.add_argument("--seeds", type=int, default=1,
                    help="run seeds seed .. seed+N-1 and report mean +- sd (default 1)")
@@ -44,7 +48,8 @@ def run(args) -> int:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
     check_number("--steering", args.steering, -1.0, 1.0)
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES, video=VIDEO_SUFFIXES)
-    body, cpg, source = build(args.robot, args.gait, args.config, args.variant)
+    conditions = conditions_from(args, args.steering)
+    body, cpg, source = walker_for(args.robot, conditions, args.seed, args.gait, args.config, args.variant)
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
         from spinalcpg.viz.video import VideoRecorder, parse_resolution
@@ -59,9 +64,10 @@ def run(args) -> int:
     with video or contextlib.nullcontext():
         for seed in seeds:
             first = seed == args.seed
-            results.append(run_rollout(
-                body, cpg, args.seconds, seed,
-                descending=Drive(steering=args.steering),
+            if not first and not conditions.scene(seed).is_plain:  # a terrain of this seed
+                body, cpg, _ = walker_for(args.robot, conditions, seed, args.gait, args.config, args.variant)
+            results.append(run_walk(
+                body, cpg, conditions, args.seconds, seed,
                 perturbation=args.perturbation,
                 record=args.plot is not None and first,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
@@ -70,7 +76,8 @@ def run(args) -> int:
     gait = args.gait or "trot"
     title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "
              f"seed{'s' if args.seeds > 1 else ''} {args.seed}"
-             f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}")
+             f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}\n"
+             f"  conditions: {conditions.label}")
     print_summary(title, results)
     if args.plot is not None:
         from spinalcpg.viz.plots import plot_rollout
@@ -81,7 +88,8 @@ def run(args) -> int:
         print(f"  video written to {args.video} ({video.frames} frames at {video.fps} fps, seed {args.seed})")
     if args.json is not None:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
-                          perturbation=args.perturbation)
+                          perturbation=args.perturbation, conditions=conditions.label,
+                          reflexes=list(conditions.reflexes))
         if len(results) > 1:
             doc["runs"] = [result_json(r) for r in results]
         write_json(args.json, doc)

@@ -118,7 +118,7 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
     Args:
         settings: the search settings.
         genome: genes, base config and base profile.
-        backend: where to evaluate (:mod:`spinalcpg.evolution.backends`).
+        backend: where to evaluate (:mod:`spinalcpg.parallel`).
         out: the cpg_config.json to write (the best so far).
         checkpoint: the checkpoint file (JSON).
         budget: generations and wall-clock limits.

@@ -15,7 +15,7 @@ height above the ground beneath it (and the fall test works on any terrain).
   sphere rolls on for ever after any touch).
 * friction: the sliding friction of the ground (floor and terrain); the ground's
   geoms get contact priority, so a foot meets exactly this coefficient.
-* payload: a box of ``payload_kg`` welded to the trunk at its centre of mass (a child body ``payload``).
+* payload: a box of ``payload_kg`` welded to the trunk at its frame's origin (a child body ``payload``).
 """
 
 from __future__ import annotations
@@ -107,7 +107,7 @@ def scene_spec(robot: str, scene: Scene) -> tuple[mujoco.MjSpec, object]:
             geom.priority = GROUND_PRIORITY
     if scene.payload_kg > 0.0:
         trunk = spec.body(entry.body_type.trunk_body)  # a welded child body: the trunk's own inertia stays
-        load = trunk.add_body(name=PAYLOAD_GEOM, pos=list(trunk.ipos))
+        load = trunk.add_body(name=PAYLOAD_GEOM, pos=[0.0, 0.0, 0.0])
         load.add_geom(name=PAYLOAD_GEOM, type=mujoco.mjtGeom.mjGEOM_BOX, size=list(_PAYLOAD_HALF_SIZE_M),
                       mass=float(scene.payload_kg), contype=0, conaffinity=0, rgba=[0.2, 0.2, 0.8, 1.0])
     if scene.ball_xy is not None:

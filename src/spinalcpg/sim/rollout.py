@@ -35,6 +35,7 @@ class Trace:
         position: (T, 3) trunk position (m, world).
         yaw: (T,) heading (rad).
         forward_speed: (T,) trunk velocity along the current heading (m/s).
+        up_z: (T,) z component of the trunk's up axis.
         foot_contacts: (T, 4) bool, legs FL, FR, RL, RR.
         phases: (T, 4) CPG phases (rad).
         cpg_commands: (T, n) CPG output.
@@ -48,6 +49,7 @@ class Trace:
     position: np.ndarray
     yaw: np.ndarray
     forward_speed: np.ndarray
+    up_z: np.ndarray
     foot_contacts: np.ndarray
     phases: np.ndarray
     cpg_commands: np.ndarray
@@ -192,6 +194,7 @@ class _Recorder:
         self.position = np.zeros((n, 3))
         self.yaw = np.zeros(n)
         self.forward_speed = np.zeros(n)
+        self.up_z = np.zeros(n)
         self.foot_contacts = np.zeros((n, 4), dtype=bool)
         self.phases = np.zeros((n, 4))
         self.cpg_commands = np.zeros((n, n_commands))
@@ -207,6 +210,7 @@ class _Recorder:
         self.forward_speed[k] = (
             state.linear_velocity[0] * np.cos(state.yaw) + state.linear_velocity[1] * np.sin(state.yaw)
         )
+        self.up_z[k] = state.up_z
         self.foot_contacts[k] = state.foot_contacts
         self.phases[k] = phases
         self.cpg_commands[k] = signals.cpg_command

@@ -1,8 +1,9 @@
-"""Where genomes are evaluated: in this process, in local worker processes, or on a Ray cluster.
+"""Where rollouts run: in this process, in local worker processes, or on a Ray cluster.
 
 Every backend has ``map(fn, args_list) -> list`` (results in the order of
 ``args_list``) and ``close()``. Work items are pure functions of their
-arguments (:func:`spinalcpg.evolution.fitness.evaluate_genome`), so every
+arguments (evolution's :func:`spinalcpg.evolution.fitness.evaluate_genome`, the
+robustness table's :func:`spinalcpg.tasks.robustness.evaluate`), so every
 backend returns the same numbers.
 """
 

@@ -1,0 +1,131 @@
+"""The robustness table: success rate against difficulty, with the reflexes on, off, and each off in turn.
+
+Each condition of :data:`CONDITIONS` is a :class:`~spinalcpg.tasks.walk.Conditions`
+plus its success rule, run for ``seeds`` seeds (a random terrain and start per
+seed) with each reflex set:
+
+* ``survive``: no fall in the whole run (the shared fall definition);
+* ``survive_clean``: no fall and no robot part but the feet on the ground (held steering);
+* ``righted``: from a random orientation, upright (up-axis z > 0.8) within
+  :data:`RIGHTING_DEADLINE_S` and never fallen again until the end.
+
+:func:`robustness_table` spreads the rollouts over a :mod:`spinalcpg.parallel`
+backend (every work item is the pure function :func:`evaluate`).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, replace
+
+import numpy as np
+
+from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z
+from spinalcpg.reflexes import DEFAULT_REFLEXES
+from spinalcpg.tasks.walk import Conditions, run_walk, walker_for
+
+#: Upright again within this long after a random start (s).
+RIGHTING_DEADLINE_S: float = 3.0
+#: Up-axis z above which the trunk counts as upright.
+UPRIGHT_UP_Z: float = 0.8
+
+
+@dataclass(frozen=True)
+class Condition:
+    """One row of the table: a name, its conditions, its success rule, and whether the payload scales with mass."""
+
+    name: str
+    conditions: Conditions
+    rule: str = "survive"
+    payload_fraction: float = 0.0
+
+
+#: The table's rows (the issue's figures), in order.
+CONDITIONS: tuple[Condition, ...] = (
+    Condition("flat", Conditions()),
+    Condition("boxes 6 cm", Conditions(terrain="boxes:0.06")),
+    Condition("boxes 10 cm", Conditions(terrain="boxes:0.1")),
+    Condition("rough +-4 cm", Conditions(terrain="rough:0.04")),
+    Condition("kicks 1.5 m/s", Conditions(kick_mps=1.5)),
+    Condition("slope +15 deg", Conditions(terrain="slope:15")),
+    Condition("slope -15 deg", Conditions(terrain="slope:-15")),
+    Condition("friction 0.3", Conditions(friction=0.3)),
+    Condition("friction 1.5", Conditions(friction=1.5)),
+    Condition("payload +100 %", Conditions(), payload_fraction=1.0),
+    Condition("steering -1", Conditions(steering=-1.0), "survive_clean"),
+    Condition("steering -0.5", Conditions(steering=-0.5), "survive_clean"),
+    Condition("steering +0.5", Conditions(steering=0.5), "survive_clean"),
+    Condition("steering +1", Conditions(steering=1.0), "survive_clean"),
+    Condition("random start", Conditions(start="random"), "righted"),
+    Condition("boxes 6 cm, 40 ms delay", Conditions(terrain="boxes:0.06", feedback_delay_s=0.04)),
+)
+CONDITION_NAMES: tuple[str, ...] = tuple(c.name for c in CONDITIONS)
+
+
+def reflex_sets(ablation: bool) -> list[tuple[str, tuple[str, ...]]]:
+    """``(label, reflex names)``: the defaults and none, plus each default off in turn with ``ablation``."""
+    sets = [("default", DEFAULT_REFLEXES), ("none", ())]
+    if ablation:
+        sets += [(f"-{name}", tuple(n for n in DEFAULT_REFLEXES if n != name)) for name in DEFAULT_REFLEXES]
+    return sets
+
+
+def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: int, seconds: float,
+             config_path: str | None = None, variant: str | None = None) -> dict:
+    """One rollout of a table cell: ``{"success": bool, "speed_mps": float, "falls": int}`` (pure, for backends)."""
+    row = CONDITIONS[CONDITION_NAMES.index(condition_name)]
+    conditions = replace(row.conditions, reflexes=reflexes)
+    if row.payload_fraction:
+        plain, _, _ = walker_for(robot, Conditions(), seed, config_path=config_path, variant=variant)
+        conditions = replace(conditions, payload_kg=row.payload_fraction * plain.mass)
+    body, cpg, _ = walker_for(robot, conditions, seed, config_path=config_path, variant=variant)
+    other_contact = [0]
+
+    def count_other_contact(b) -> None:
+        other_contact[0] += b.other_ground_contact()
+
+    righting = row.rule == "righted"
+    result = run_walk(body, cpg, conditions, seconds, seed, record=righting, stop_on_fall=not righting,
+                      on_step=count_other_contact if row.rule == "survive_clean" else None)
+    if righting:
+        success = _righted(result.trace, body.standing_height)
+    else:
+        success = result.falls == 0 and (row.rule == "survive" or other_contact[0] == 0)
+    return {"success": bool(success), "speed_mps": result.mean_forward_speed_mps, "falls": result.falls,
+            "other_contact_steps": other_contact[0]}
+
+
+def _righted(trace, standing_height: float) -> bool:
+    """Upright within the deadline, and after that never below the fall thresholds."""
+    up = np.flatnonzero((trace.up_z > UPRIGHT_UP_Z) & (trace.time_s <= RIGHTING_DEADLINE_S))
+    if up.size == 0:
+        return False
+    after = slice(int(up[0]), None)
+    height = trace.position[after, 2]
+    return bool(np.all(trace.up_z[after] >= FALL_UP_Z) and np.all(height >= FALL_HEIGHT_FRACTION * standing_height))
+
+
+def robustness_table(robot: str, backend, *, seeds: int = 10, seconds: float = 20.0, ablation: bool = False,
+                     only: tuple[str, ...] | None = None, config_path: str | None = None,
+                     variant: str | None = None) -> list[dict]:
+    """Every (condition, reflex set) cell for ``robot``: rows with the success rate and mean speed.
+
+    Random starts run ``5 x seeds`` starts (50 for 10 seeds) of ``min(seconds, 6)`` s.
+    """
+    rows = [c for c in CONDITIONS if only is None or c.name in only]
+    cells, work = [], []
+    for row in rows:
+        n = 5 * seeds if row.rule == "righted" else seeds
+        length = min(seconds, 6.0) if row.rule == "righted" else seconds
+        for label, names in reflex_sets(ablation):
+            cells.append((row, label, names, n))
+            work += [(robot, row.name, names, seed, length, config_path, variant) for seed in range(n)]
+    results = iter(backend.map(evaluate, work))
+    table = []
+    for row, label, names, n in cells:
+        runs = [next(results) for _ in range(n)]
+        table.append({"robot": robot, "condition": row.name, "reflexes": label, "reflex_names": "+".join(names),
+                      "runs": n, "successes": sum(r["success"] for r in runs),
+                      "success_rate": sum(r["success"] for r in runs) / n,
+                      "mean_speed_mps": float(np.mean([r["speed_mps"] for r in runs])),
+                      "falls": int(sum(r["falls"] for r in runs))})
+    return table
