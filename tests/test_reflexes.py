@@ -1,0 +1,150 @@
+"""Each reflex answers its stimulus with the right sign; --reflexes none is the open loop exactly."""
+
+import math
+
+import numpy as np
+import pytest
+
+from spinalcpg.bodies.base import BodyState
+from spinalcpg.conventions import LEG_SIDE
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, reflex_names
+from spinalcpg.reflexes.load import LoadFeedback
+from spinalcpg.reflexes.posture import Posture
+from spinalcpg.reflexes.righting import Righting
+from spinalcpg.reflexes.stumble import Stumble
+from spinalcpg.reflexes.support import Support
+from spinalcpg.sim.loop import Signals
+
+WEIGHT_N = 150.0
+LEFT, RIGHT = LEG_SIDE > 0, LEG_SIDE < 0
+FRONT, REAR = np.array([True, True, False, False]), np.array([False, False, True, True])
+
+
+def _walker(phases=(0.0, 0.0, 0.0, 0.0)) -> Walker:
+    cpg = SpinalCPG(12, 3, SpinalCPGConfig(duty_factor=0.5))
+    cpg.reset(list(phases))
+    return Walker(dt=0.01, n_commands=12, per_leg=3, length_slot=2, swing_slot=1, abd_slot=0,
+                  weight_n=WEIGHT_N, cpg=cpg)
+
+
+def _signals(**state) -> Signals:
+    z3 = np.zeros(3)
+    fields = dict(time=0.0, position=z3, yaw=0.0, up_z=1.0, height=0.3, linear_velocity=z3, yaw_rate=0.0,
+                  joint_positions=np.zeros(12), joint_velocities=np.zeros(12), foot_contacts=np.zeros(4, bool))
+    fields.update(state)
+    if "foot_forces" in state:
+        fields["foot_contacts"] = state["foot_forces"] > 0
+    command = np.zeros(12)
+    return Signals(BodyState(**fields), Drive(), None, command, command)
+
+
+def _legs(command: np.ndarray, slot: int) -> np.ndarray:
+    return command.reshape(4, 3)[:, slot]
+
+
+def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():
+    reflex = Posture(_walker())
+    rolled = _signals(roll=0.2)  # right side down
+    reflex(rolled)
+    length, abd = _legs(rolled.command, 2), _legs(rolled.command, 0)
+    assert np.all(length[RIGHT] < 0) and np.all(length[LEFT] > 0)  # right legs longer (knee extends)
+    assert np.all(abd[RIGHT] > 0) and np.all(abd[LEFT] < 0)  # feet toward the fall (right)
+    pitched = _signals(pitch=0.2)  # nose down
+    reflex(pitched)
+    length = _legs(pitched.command, 2)
+    assert np.all(length[FRONT] < 0) and np.all(length[REAR] > 0)
+    spinning = _signals(angular_velocity=np.array([1.0, 0.0, 0.0]))  # rolling right-side down
+    reflex(spinning)
+    assert np.all(_legs(spinning.command, 2)[RIGHT] < 0)
+    assert np.abs(rolled.cpg_command).max() == 0.0  # the CPG's own command untouched
+
+
+def test_load_feedback_advances_an_early_touchdown_and_holds_a_loaded_late_stance():
+    # stance centre is phase 0 for duty factor 0.5; late swing is just before -pi/2
+    walker = _walker(phases=(-1.9, 1.2, 0.0, 3.0))
+    reflex = LoadFeedback(walker)
+    loaded = np.array([0.5, 0.5, 0.5, 0.0]) * WEIGHT_N
+    shift = reflex.phase_shift(_signals(foot_forces=loaded))
+    assert shift[0] > 0  # FL touched down in late swing: advanced into stance
+    assert shift[1] < 0  # FR loaded late in stance: held back
+    assert shift[2] == pytest.approx(0.0, abs=1e-12)  # RL mid-stance: no change
+    assert shift[3] == 0.0  # RR unloaded: no change
+    assert reflex.phase_shift(_signals()) is None
+
+
+def test_stumble_lifts_a_blocked_swing_foot_higher_and_slows_its_swing():
+    walker = _walker(phases=(2.5, 0.0, 0.0, 0.0))  # FL mid-swing (stance is |phase| <= pi/2)
+    reflex = Stumble(walker)
+    blocked = _signals(foot_forces=np.array([30.0, 0.0, 0.0, 0.0]))
+    shift = reflex.phase_shift(blocked)
+    reflex(blocked)
+    assert reflex.fired == 1 and shift[0] < 0 and np.all(shift[1:] == 0)
+    assert _legs(blocked.command, 2)[0] > 0.3 and np.all(_legs(blocked.command, 2)[1:] == 0)
+    stance = Stumble(_walker(phases=(0.3, 0.0, 0.0, 0.0)))  # the same contact in stance is just support
+    assert stance.phase_shift(_signals(foot_forces=np.array([30.0, 0.0, 0.0, 0.0]))) is None
+
+
+def test_righting_runs_only_when_tipped_over_and_pushes_with_the_lower_side():
+    reflex = Righting(_walker())
+    upright = _signals()
+    reflex(upright)
+    assert not reflex.active and upright.command is upright.cpg_command
+    reflex.elapsed_s = 0.0
+    on_right_side = _signals(up_z=0.0, roll=math.pi / 2)
+    for _ in range(30):  # into the first push
+        reflex(on_right_side)
+    assert reflex.active
+    length, abd = _legs(on_right_side.command, 2), _legs(on_right_side.command, 0)
+    assert np.all(length[RIGHT] < 0) and np.all(length[LEFT] > 0) and np.all(abd[RIGHT] > 0)
+    reflex(_signals(up_z=0.95))
+    assert not reflex.active
+
+
+def test_support_lengthens_the_legs_under_load_and_leans_into_a_slope():
+    reflex = Support(_walker())
+    heavy = _signals(foot_forces=np.full(4, WEIGHT_N / 2))  # twice the robot's weight on the feet
+    for _ in range(300):
+        reflex(heavy)
+    assert np.all(_legs(heavy.command, 2) < -0.15)
+    reflex.reset()
+    uphill = _signals(pitch=-0.25)
+    for _ in range(300):
+        reflex(uphill)
+    assert np.all(_legs(uphill.command, 1) > 0.1)  # feet rearward: the trunk leans forward
+
+
+def test_sensory_delay_shows_the_state_of_whole_steps_ago():
+    delay = SensoryDelay(0.04, 0.01)
+    seen = []
+    for k in range(8):
+        signals = _signals(time=0.01 * k)
+        delay(signals)
+        seen.append(signals.state.time)
+    assert seen[:4] == [0.0] * 4 and seen[4:] == pytest.approx([0.0, 0.01, 0.02, 0.03])
+
+
+def test_reflex_names_parse_and_refuse_unknown_names():
+    assert reflex_names("none") == () and reflex_names("all") == tuple(REFLEXES)
+    assert reflex_names("posture, load") == ("load", "posture")  # the registry's order
+    with pytest.raises(ValueError, match="reflexes must be"):
+        reflex_names("posture,wings")
+
+
+def test_reflexes_none_reproduces_the_open_loop_commands_exactly():
+    pytest.importorskip("mujoco")
+    from spinalcpg.presets import make_walker
+    from spinalcpg.reflexes import make_reflexes
+    from spinalcpg.sim.rollout import run_rollout
+
+    body, cpg = make_walker("dm-quadruped", "trot")
+    plain = run_rollout(body, cpg, 2.0, seed=3, perturbation=0.5, record=True).trace
+    none = run_rollout(body, cpg, 2.0, seed=3, perturbation=0.5, record=True,
+                       reflexes=make_reflexes("none", body, cpg)).trace
+    np.testing.assert_array_equal(plain.commands, none.commands)
+    np.testing.assert_array_equal(plain.position, none.position)
+    with_reflexes = run_rollout(body, cpg, 2.0, seed=3, perturbation=0.5, record=True,
+                                reflexes=make_reflexes("posture", body, cpg)).trace
+    assert not np.array_equal(plain.commands, with_reflexes.commands)
