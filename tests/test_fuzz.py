@@ -172,7 +172,13 @@ COMMON = {"--seed": NUMBERS, "--seconds": NUMBERS, "--perturbation": NUMBERS, "-
 ROBOT = {"--robot": ["go2", "dm-quadruped", "cat", ""], "--variant": ["handtuned", "nope", ""]}
 VERBS = {
     "walk": {**COMMON, **ROBOT, "--steering": NUMBERS, "--seeds": NUMBERS, "--plot": OUTPUTS, "--video": OUTPUTS,
-             "--fps": NUMBERS, "--resolution": ["640x480", "1x1", "axb", "", "64x48"]},
+             "--fps": NUMBERS, "--resolution": ["640x480", "1x1", "axb", "", "64x48"],
+             "--terrain": ["flat", "boxes:0.06", "rough:0.04", "boxes", "lava", "slope:90", ""], "--kick": NUMBERS,
+             "--friction": NUMBERS, "--payload": NUMBERS, "--start": ["upright", "random", "x"],
+             "--feedback-delay": NUMBERS, "--reflexes": ["all", "none", "default", "posture,load", "wings", ""]},
+    "robustness": {"--robot": ROBOT["--robot"], "--seeds": NUMBERS, "--seconds": NUMBERS, "--ablation": None,
+                   "--only": ["flat", "boxes 6 cm", "x", ""], "--workers": NUMBERS, "--csv": OUTPUTS,
+                   "--plot": OUTPUTS, "--config": CONFIGS},
     "protocol": {k: COMMON[k] for k in ("--config", "--gait", "--seconds", "--perturbation", "--json")}
     | {"--seeds": NUMBERS},
     "fetch": {**COMMON, **ROBOT, "--ball": NUMBERS, "--no-brake": None, "--plot": OUTPUTS},
@@ -235,8 +241,10 @@ def stubbed(monkeypatch):
 
     spec = go2.go2_spec()
     monkeypatch.setattr(go2, "go2_spec", lambda: spec.copy())
-    for module in ("walk", "protocol", "gaits"):
+    for module in ("protocol", "gaits"):
         monkeypatch.setattr(f"spinalcpg.cli.{module}.run_rollout", _accept)
+    monkeypatch.setattr("spinalcpg.cli.walk.run_walk", _accept)
+    monkeypatch.setattr("spinalcpg.cli.robustness.robustness_table", _accept)
     monkeypatch.setattr("spinalcpg.cli.fetch.run_fetch", _accept)
     monkeypatch.setattr("spinalcpg.cli.learn.run_learning", _accept)
     monkeypatch.setattr("spinalcpg.viz.video.VideoRecorder", _accept)

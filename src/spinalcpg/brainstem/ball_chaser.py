@@ -27,7 +27,7 @@ from __future__ import annotations
 
 import math
 from collections.abc import Callable
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -35,7 +35,7 @@ from spinalcpg.bodies.base import BodyState
 from spinalcpg.brainstem.brake import proximity_brake
 from spinalcpg.brainstem.heading import DEFAULT_GAINS, HeadingController, HeadingGains
 from spinalcpg.cpg.drive import Drive
-from spinalcpg.params import check_number
+from spinalcpg.params import check_fields, param
 
 
 @dataclass(frozen=True)
@@ -54,19 +54,16 @@ class BallBrake:
             default 0.6.
     """
 
-    stop_distance_m: float = 0.25
-    radius_m: float = 1.5
-    floor: float = 0.1
-    intercept: float = 0.3
-    slope: float = 0.7
-    arrive_m: float = 0.33
-    resume_m: float = 0.6
+    stop_distance_m: float = param(0.25, "m", 0.0, 2.0, "distance where the brake's distance is 0")
+    radius_m: float = param(1.5, "m", 0.0, 5.0, "brake radius", open_low=True)
+    floor: float = param(0.1, "-", 0.0, 1.0, "lowest amplitude scale")
+    intercept: float = param(0.3, "-", 0.0, 1.0, "amplitude scale at the stop distance")
+    slope: float = param(0.7, "-", 0.0, 2.0, "rise of the scale over one radius")
+    arrive_m: float = param(0.33, "m", 0.0, 2.0, "arrival distance")
+    resume_m: float = param(0.6, "m", 0.0, 5.0, "distance to walk again")
 
     def __post_init__(self) -> None:
-        bounds = {"stop_distance_m": (0.0, 2.0), "radius_m": (1e-6, 5.0), "floor": (0.0, 1.0),
-                  "intercept": (0.0, 1.0), "slope": (0.0, 2.0), "arrive_m": (0.0, 2.0), "resume_m": (0.0, 5.0)}
-        for f in fields(self):
-            check_number(f.name, getattr(self, f.name), *bounds[f.name])
+        check_fields(self)
         if self.resume_m < self.arrive_m:
             raise ValueError(f"resume_m must be >= arrive_m ({self.arrive_m}), got {self.resume_m!r}")
 

@@ -25,7 +25,7 @@ its :meth:`~HeadingController.reset` at every reset of the body.
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import numpy as np
 
@@ -33,7 +33,7 @@ from spinalcpg.bodies.base import BodyState
 from spinalcpg.conventions import wrap_angle
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import AMP_SCALE_RANGE, FREQ_SCALE_RANGE
-from spinalcpg.params import check_number
+from spinalcpg.params import check_fields, param
 
 
 @dataclass(frozen=True)
@@ -54,22 +54,16 @@ class HeadingGains:
         integral_limit: largest |ki x integral| contribution [-, [0, 1]]; default 0.3.
     """
 
-    kp: float = 1.5
-    ki: float = 0.25
-    kd: float = 0.05
-    kff: float = 0.6
-    max_steering: float = 1.0
-    max_turn_rate_dps: float = 50.0
-    integral_limit: float = 0.3
+    kp: float = param(1.5, "1/rad", 0.0, 20.0, "steering per rad of yaw error")
+    ki: float = param(0.25, "1/(rad s)", 0.0, 20.0, "steering per rad s of integrated error")
+    kd: float = param(0.05, "s/rad", 0.0, 5.0, "steering per rad/s of yaw-rate error")
+    kff: float = param(0.6, "s/rad", 0.0, 5.0, "steering per rad/s of setpoint rate")
+    max_steering: float = param(1.0, "-", 0.0, 1.0, "largest |steering|", open_low=True)
+    max_turn_rate_dps: float = param(50.0, "deg/s", 0.0, 720.0, "fastest setpoint motion", open_low=True)
+    integral_limit: float = param(0.3, "-", 0.0, 1.0, "largest integral contribution")
 
     def __post_init__(self) -> None:
-        bounds = {
-            "kp": (0.0, 20.0, False), "ki": (0.0, 20.0, False), "kd": (0.0, 5.0, False), "kff": (0.0, 5.0, False),
-            "max_steering": (0.0, 1.0, True), "max_turn_rate_dps": (0.0, 720.0, True),
-            "integral_limit": (0.0, 1.0, False),
-        }
-        for f in fields(self):
-            check_number(f.name, getattr(self, f.name), *bounds[f.name])
+        check_fields(self)
 
 
 #: The default gains (a module-level instance, shared: the dataclass is frozen).

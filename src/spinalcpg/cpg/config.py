@@ -15,18 +15,10 @@ and the value. The config is frozen: derive a changed one with
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass, field, fields
-
-import numpy as np
+from dataclasses import dataclass
 
 from spinalcpg.conventions import N_LEGS
-
-
-def _param(default, unit: str, low: float, high: float, doc: str, integer: bool = False):
-    return field(
-        default=default,
-        metadata={"unit": unit, "range": (low, high), "doc": doc, "integer": integer},
-    )
+from spinalcpg.params import check_fields, param, param_table
 
 
 @dataclass(frozen=True)
@@ -83,47 +75,31 @@ class SpinalCPGConfig:
         cpg_weight_fade_steps: steps of the linear fade [steps, >= 0]; default 200000.
     """
 
-    frequency: float = _param(1.0, "Hz", 1e-6, 10.0, "oscillation frequency")
+    frequency: float = param(1.0, "Hz", 1e-6, 10.0, "oscillation frequency")
     phase_offsets: tuple[float, ...] = (0.0, 0.5, 0.75, 0.25)
-    coupling_strength: float = _param(4.0, "1/s", 0.0, 100.0, "phase coupling strength")
-    duty_factor: float = _param(0.5, "-", 0.2, 0.8, "stance fraction of the cycle")
-    abd_amplitude: float = _param(0.05, "-", 0.0, 2.0, "abduction amplitude")
-    hip_amplitude: float = _param(0.35, "-", 0.0, 2.0, "hip amplitude")
-    knee_amplitude: float = _param(0.25, "-", 0.0, 2.0, "knee amplitude")
-    ankle_amplitude: float = _param(0.15, "-", 0.0, 2.0, "ankle amplitude")
-    knee_offset: float = _param(-math.pi / 2, "rad", -2 * math.pi, 2 * math.pi, "knee phase lead")
-    ankle_offset: float = _param(-math.pi / 2, "rad", -2 * math.pi, 2 * math.pi, "ankle phase lead")
-    stance_power: float = _param(1.0, "-", 0.0, 3.0, "hip gain, sin > 0 half")
-    swing_power: float = _param(1.0, "-", 0.0, 3.0, "hip gain, sin < 0 half")
-    knee_swing_mult: float = _param(1.0, "-", 0.0, 3.0, "knee gain while flexing")
-    knee_stance_mult: float = _param(1.0, "-", 0.0, 3.0, "knee gain while extending")
-    base_amplitude: float = _param(0.30, "-", 0.0, 2.0, "amplitude at birth")
-    max_amplitude: float = _param(0.70, "-", 0.0, 2.0, "mature amplitude")
-    maturation_steps: int = _param(5000, "steps", 0, 10**12, "maturation ramp", integer=True)
-    steering_stride_gain: float = _param(0.3, "-", 0.0, 1.0, "stride asymmetry per steering")
-    steering_abd_gain: float = _param(0.3, "-", 0.0, 1.0, "lateral sweep per steering")
-    cpg_weight_start: float = _param(0.8, "-", 0.0, 1.0, "CPG weight at step 0")
-    cpg_weight_end: float = _param(0.2, "-", 0.0, 1.0, "CPG weight after the fade")
-    cpg_weight_fade_steps: int = _param(200000, "steps", 0, 10**12, "CPG weight fade", integer=True)
+    coupling_strength: float = param(4.0, "1/s", 0.0, 100.0, "phase coupling strength")
+    duty_factor: float = param(0.5, "-", 0.2, 0.8, "stance fraction of the cycle")
+    abd_amplitude: float = param(0.05, "-", 0.0, 2.0, "abduction amplitude")
+    hip_amplitude: float = param(0.35, "-", 0.0, 2.0, "hip amplitude")
+    knee_amplitude: float = param(0.25, "-", 0.0, 2.0, "knee amplitude")
+    ankle_amplitude: float = param(0.15, "-", 0.0, 2.0, "ankle amplitude")
+    knee_offset: float = param(-math.pi / 2, "rad", -2 * math.pi, 2 * math.pi, "knee phase lead")
+    ankle_offset: float = param(-math.pi / 2, "rad", -2 * math.pi, 2 * math.pi, "ankle phase lead")
+    stance_power: float = param(1.0, "-", 0.0, 3.0, "hip gain, sin > 0 half")
+    swing_power: float = param(1.0, "-", 0.0, 3.0, "hip gain, sin < 0 half")
+    knee_swing_mult: float = param(1.0, "-", 0.0, 3.0, "knee gain while flexing")
+    knee_stance_mult: float = param(1.0, "-", 0.0, 3.0, "knee gain while extending")
+    base_amplitude: float = param(0.30, "-", 0.0, 2.0, "amplitude at birth")
+    max_amplitude: float = param(0.70, "-", 0.0, 2.0, "mature amplitude")
+    maturation_steps: int = param(5000, "steps", 0, 10**12, "maturation ramp", integer=True)
+    steering_stride_gain: float = param(0.3, "-", 0.0, 1.0, "stride asymmetry per steering")
+    steering_abd_gain: float = param(0.3, "-", 0.0, 1.0, "lateral sweep per steering")
+    cpg_weight_start: float = param(0.8, "-", 0.0, 1.0, "CPG weight at step 0")
+    cpg_weight_end: float = param(0.2, "-", 0.0, 1.0, "CPG weight after the fade")
+    cpg_weight_fade_steps: int = param(200000, "steps", 0, 10**12, "CPG weight fade", integer=True)
 
     def __post_init__(self) -> None:
-        for f in fields(self):
-            if f.name == "phase_offsets":
-                continue
-            value = getattr(self, f.name)
-            meta = f.metadata
-            if meta["integer"]:
-                if isinstance(value, bool) or not isinstance(value, (int, np.integer)):
-                    raise ValueError(f"{f.name} must be an integer, got {value!r}")
-                object.__setattr__(self, f.name, int(value))
-            else:
-                if isinstance(value, bool) or not isinstance(value, (int, float, np.floating, np.integer)):
-                    raise ValueError(f"{f.name} must be a number, got {value!r}")
-                object.__setattr__(self, f.name, float(value))
-            value = getattr(self, f.name)
-            low, high = meta["range"]
-            if not (math.isfinite(value) and low <= value <= high):
-                raise ValueError(f"{f.name} must be in [{low}, {high}] {meta['unit']}, got {value!r}")
+        check_fields(self)
         self._check_offsets()
         if self.max_amplitude < self.base_amplitude:
             raise ValueError(
@@ -153,11 +129,6 @@ class SpinalCPGConfig:
 
 def parameter_table() -> list[tuple[str, str, object, str]]:
     """``(name, unit, default, range)`` for every field, for docs and CLIs."""
-    rows = []
-    for f in fields(SpinalCPGConfig):
-        if f.name == "phase_offsets":
-            rows.append((f.name, "cycles", f.default, "each in [0, 1)"))
-        else:
-            low, high = f.metadata["range"]
-            rows.append((f.name, f.metadata["unit"], f.default, f"[{low}, {high}]"))
+    rows = [(name, unit, default, bounds) for name, unit, default, bounds, _ in param_table(SpinalCPGConfig)]
+    rows.insert(1, ("phase_offsets", "cycles", SpinalCPGConfig.phase_offsets, "each in [0, 1)"))  # field order
     return rows

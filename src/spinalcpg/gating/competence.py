@@ -38,13 +38,13 @@ time (control returns to the CPG faster than it leaves it).
 
 from __future__ import annotations
 
-import math
 from dataclasses import dataclass, field
 
 import numpy as np
 
 from spinalcpg.bodies.falls import FALL_UP_Z
 from spinalcpg.gating.gate import CompetenceGate
+from spinalcpg.params import check_fields, param
 
 #: Uprightness (trunk up-axis z) that scores fully (-).
 UPRIGHT_FULL = 0.9
@@ -69,14 +69,6 @@ def walking_reward(forward_speed_mps: float, up_z: float, target_speed_mps: floa
     return forward_speed_mps / target_speed_mps + upright_weight * upright_score(up_z)
 
 
-def _positive(name: str, value) -> float:
-    if isinstance(value, bool) or not isinstance(value, (int, float, np.floating)) or not (
-        math.isfinite(value) and value > 0
-    ):
-        raise ValueError(f"{name} must be a finite number > 0, got {value!r}")
-    return float(value)
-
-
 @dataclass
 class CompetenceEstimator:
     """The actor's competence, 0..1, from windows of evidence (see the module docstring).
@@ -94,12 +86,12 @@ class CompetenceEstimator:
         ValueError: naming the argument for a value out of range.
     """
 
-    target_speed_mps: float
-    control_dt: float
-    window_s: float = 1.0
-    time_constant_s: float = 20.0
-    fall_cost: float = 0.3
-    upright_full: float = UPRIGHT_FULL
+    target_speed_mps: float = param(None, "m/s", 0.0, 1e3, "speed earning full credit", open_low=True)
+    control_dt: float = param(None, "s", 0.0, 1.0, "control period", open_low=True)
+    window_s: float = param(1.0, "s", 0.0, 1e4, "evidence window", open_low=True)
+    time_constant_s: float = param(20.0, "s", 0.0, 1e6, "competence time constant", open_low=True)
+    fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
+    upright_full: float = param(UPRIGHT_FULL, "-", FALL_UP_Z, 1.0, "up_z of full upright credit", open_low=True)
     competence: float = field(default=0.0, init=False)
     #: last window's (agreement, speed_score, upright_score, evidence, mean forward speed m/s)
     last_window: tuple[float, float, float, float, float] = field(default=(0.0,) * 5, init=False)
@@ -107,16 +99,11 @@ class CompetenceEstimator:
     windows: int = field(default=0, init=False)
 
     def __post_init__(self) -> None:
-        for name in ("target_speed_mps", "control_dt", "window_s", "time_constant_s"):
-            setattr(self, name, _positive(name, getattr(self, name)))
+        check_fields(self)
         if self.window_s < self.control_dt:
             raise ValueError(f"window_s must be >= control_dt {self.control_dt}, got {self.window_s!r}")
         if self.time_constant_s < self.window_s:
             raise ValueError(f"time_constant_s must be >= window_s {self.window_s}, got {self.time_constant_s!r}")
-        if not (math.isfinite(self.fall_cost) and 0.0 <= self.fall_cost <= 1.0):
-            raise ValueError(f"fall_cost must be in [0, 1], got {self.fall_cost!r}")
-        if not (math.isfinite(self.upright_full) and FALL_UP_Z < self.upright_full <= 1.0):
-            raise ValueError(f"upright_full must be in ({FALL_UP_Z}, 1], got {self.upright_full!r}")
         self._steps_per_window = max(1, int(round(self.window_s / self.control_dt)))
         self.reset()
 
@@ -196,15 +183,14 @@ class RateLimitedGate:
     """
 
     gate: CompetenceGate = field(default_factory=CompetenceGate)
-    max_fall_per_s: float = 0.01
-    max_rise_per_s: float = 0.05
+    max_fall_per_s: float = param(0.01, "1/s", 0.0, 1e3, "fastest fall of the weight", open_low=True)
+    max_rise_per_s: float = param(0.05, "1/s", 0.0, 1e3, "fastest rise of the weight", open_low=True)
     weight: float = field(default=0.0, init=False)
 
     def __post_init__(self) -> None:
         if not isinstance(self.gate, CompetenceGate):
             raise ValueError(f"gate must be a CompetenceGate, got {type(self.gate).__name__}")
-        self.max_fall_per_s = _positive("max_fall_per_s", self.max_fall_per_s)
-        self.max_rise_per_s = _positive("max_rise_per_s", self.max_rise_per_s)
+        check_fields(self)
         self.reset()
 
     def reset(self) -> None:

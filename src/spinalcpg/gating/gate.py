@@ -15,6 +15,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spinalcpg.params import check_fields, param
+
 
 @dataclass(frozen=True)
 class CompetenceGate:
@@ -26,20 +28,13 @@ class CompetenceGate:
         w_floor: lowest CPG weight [-, [0, w_start]]; default 0.4.
     """
 
-    w_start: float = 0.9
-    slope: float = 0.5
-    w_floor: float = 0.4
+    w_start: float = param(0.9, "-", 0.0, 1.0, "CPG weight at competence 0")
+    slope: float = param(0.5, "-", 0.0, 1e6, "weight lost per unit competence")
+    w_floor: float = param(0.4, "-", 0.0, 1.0, "lowest CPG weight")
 
     def __post_init__(self) -> None:
-        for name in ("w_start", "slope", "w_floor"):
-            value = getattr(self, name)
-            if isinstance(value, bool) or not isinstance(value, (int, float)) or not math.isfinite(value):
-                raise ValueError(f"{name} must be a finite number, got {value!r}")
-        if not 0.0 <= self.w_start <= 1.0:
-            raise ValueError(f"w_start must be in [0, 1], got {self.w_start!r}")
-        if self.slope < 0.0:
-            raise ValueError(f"slope must be >= 0, got {self.slope!r}")
-        if not 0.0 <= self.w_floor <= self.w_start:
+        check_fields(self)
+        if not self.w_floor <= self.w_start:
             raise ValueError(f"w_floor must be in [0, w_start={self.w_start}], got {self.w_floor!r}")
 
     def weight(self, competence: float) -> float:
