@@ -1,8 +1,9 @@
 """Closed-loop throughput versus raw ``mj_step`` on the same model and the same motion.
 
-1. Closed loop: the shipped CPG and the body adapter (CPG + PD target mapping +
-   physics + actuator-work bookkeeping) for ``--seconds`` of simulated trot; the
-   controls sent at each control step are recorded.
+1. Closed loop: the control loop (:mod:`spinalcpg.sim.loop`: brainstem, CPG,
+   the ``--reflexes``, the body's PD target mapping, physics, actuator-work
+   bookkeeping and the sensory state read every step) for ``--seconds`` of
+   simulated trot; the controls sent at each control step are recorded.
 2. Raw: the same model from the same start, stepping ``mujoco.mj_step`` with the
    recorded controls replayed, so that both runs do the same contact and solver
    work (a standing robot steps about 2.5x faster than a trotting one).
@@ -11,7 +12,7 @@
 Prints physics steps per second of each and the ratios. The target of issue 3
 is closed loop >= 0.7 x raw.
 
-    python benchmarks/bench_throughput.py --robot go2 --seconds 10 [--variant handtuned]
+    python benchmarks/bench_throughput.py --robot go2 --seconds 10 [--variant handtuned] [--reflexes default]
 """
 
 from __future__ import annotations
@@ -25,17 +26,18 @@ import numpy as np
 from spinalcpg.bodies import ROBOTS, make_body
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.presets import default_config
+from spinalcpg.reflexes import make_reflexes
+from spinalcpg.sim.loop import ControlLoop, standard_stages
 from spinalcpg.sim.rollout import run_rollout
 
 
-def closed_loop(body, cpg, n_control):
-    body.reset()
-    cpg.reset()
-    step_cpg = cpg.compute_tendon if body.layout == "tendons" else cpg.compute
+def closed_loop(loop, n_control):
+    loop.reset()
+    body = loop.body
     ctrls = np.empty((n_control, body.model.nu))
     t0 = time.perf_counter()
     for k in range(n_control):
-        body.step(step_cpg(body.control_dt))
+        loop.step()
         ctrls[k] = body.data.ctrl
     return time.perf_counter() - t0, ctrls
 
@@ -58,25 +60,28 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per measurement")
     parser.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
     parser.add_argument("--variant", default=None, help="shipped config variant, e.g. handtuned (default: the default)")
+    parser.add_argument("--reflexes", default="none", help="reflexes in the loop: none (default), default, all, names")
     args = parser.parse_args()
 
     config, meta = default_config(args.robot, "trot", args.variant)
     body = make_body(args.robot, profile=meta.get("body_profile"))
     cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+    reflexes = make_reflexes(args.reflexes, body, cpg)
+    loop = ControlLoop(body, standard_stages(body, cpg, reflexes=reflexes))
     n_control = int(round(args.seconds / body.control_dt))
     n_physics = n_control * body.n_substeps
     best_loop = best_raw = best_rollout = np.inf
     for _ in range(args.repeats):
-        loop_s, ctrls = closed_loop(body, cpg, n_control)
+        loop_s, ctrls = closed_loop(loop, n_control)
         best_loop = min(best_loop, loop_s)
         best_raw = min(best_raw, raw(body, ctrls))
         t0 = time.perf_counter()
-        run_rollout(body, cpg, args.seconds)
+        run_rollout(body, cpg, args.seconds, reflexes=reflexes)
         best_rollout = min(best_rollout, time.perf_counter() - t0)
     rate = {name: n_physics / s for name, s in
             (("raw mj_step", best_raw), ("closed loop", best_loop), ("full rollout", best_rollout))}
     print(f"{args.robot}: {n_physics} physics steps ({body.model.opt.timestep * 1000:g} ms), "
-          f"control every {body.n_substeps} steps, best of {args.repeats}")
+          f"control every {body.n_substeps} steps, reflexes {args.reflexes}, best of {args.repeats}")
     for name, r in rate.items():
         print(f"  {name:<14s}{r:>10,.0f} steps/s   ratio to raw {r / rate['raw mj_step']:.2f}")
 

@@ -37,7 +37,6 @@ from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.cpg.oscillators import (
     offset_phasors,
-    phases_from_phasors,
     phasors_from_phases,
     real_step_matrix,
     step_matrix,
@@ -138,7 +137,7 @@ class BatchedSpinalCPG:
     @property
     def phases(self) -> np.ndarray:
         """Leg phases (rad, [0, 2 pi)), shape ``(N, 4)``."""
-        return phases_from_phasors(self.phasors)
+        return self._table.phases()
 
     def _set_offsets(self, offsets: np.ndarray) -> None:
         self.offsets = offsets
@@ -220,7 +219,7 @@ class BatchedSpinalCPG:
         if shift.shape not in ((N_LEGS,), (self.n_robots, N_LEGS)) or not np.isfinite(shift).all():
             raise ValueError(f"phase_shift must be finite with shape ({N_LEGS},) or ({self.n_robots}, {N_LEGS}), "
                              f"got {shift!r}")
-        self._table.set_phasors(self._table.phasors() * np.exp(1j * shift))
+        self._table.rotate(shift)
 
     def get_cpg_weight(self) -> float:
         """The spec's weight schedule: start -> end linearly over cpg_weight_fade_steps."""

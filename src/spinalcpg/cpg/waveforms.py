@@ -26,7 +26,7 @@ from __future__ import annotations
 
 import numpy as np
 
-from spinalcpg.conventions import N_LEGS
+from spinalcpg.conventions import N_LEGS, TWO_PI
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.patterns import (
     COS,
@@ -152,6 +152,20 @@ class WaveformTable:
         """Write ``(N, 4)`` unit phasors into the state channels."""
         self.values[COS] = z.real.T
         self.values[SIN] = z.imag.T
+
+    def phases(self) -> np.ndarray:
+        """The state as ``(N, 4)`` phases (rad, [0, 2 pi)), float64."""
+        return np.mod(np.arctan2(self.values[SIN], self.values[COS], dtype=float).T, TWO_PI)
+
+    def rotate(self, shift: np.ndarray) -> None:
+        """Advance each leg's phase by ``shift`` (rad, ``(4,)`` for every robot or ``(N, 4)``), in place."""
+        shift = shift.T if shift.ndim == 2 else shift[:, None]
+        c, s = np.cos(shift), np.sin(shift)
+        cos, sin = self.values[COS], self.values[SIN]
+        rotated_cos = cos * c - sin * s
+        sin *= c
+        sin += cos * s
+        cos[...] = rotated_cos
 
     def phasors(self) -> np.ndarray:
         """The state as ``(N, 4)`` complex phasors (a copy)."""
