@@ -60,6 +60,10 @@ def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():
     reflex(spinning)
     assert np.all(_legs(spinning.command, 2)[RIGHT] < 0)
     assert np.abs(rolled.cpg_command).max() == 0.0  # the CPG's own command untouched
+    turning = _signals(roll=0.2)
+    turning.drive = Drive(steering=1.0)  # a hard turn's lean is wanted: the reflex is turned down
+    reflex(turning)
+    assert turning.command is turning.cpg_command
 
 
 def test_load_feedback_advances_an_early_touchdown_and_holds_a_loaded_late_stance():

@@ -6,8 +6,9 @@ reflex", Kimura, Fukuoka & Cohen 2007, lengthens the legs on the lower side).
 
 Formula, from the IMU's roll and pitch (rad) and their rates (rad/s), each step::
 
-    r = roll_gain x roll + rate_gain x roll_rate          (roll +: right side down)
-    p = pitch_gain x pitch + rate_gain x pitch_rate       (pitch +: nose down)
+    r = roll_gain x dead(roll) + rate_gain x roll_rate    (roll +: right side down)
+    p = pitch_gain x dead(pitch) + rate_gain x pitch_rate (pitch +: nose down)
+    dead(a) = a - clip(a, -deadband, +deadband)          (the gait's own sway is left alone)
     length_i += side_i x r - fore_aft_i x p               (command units; + shortens)
     abd_i    += -side_i x abd_gain x r                    (+ away from the midline)
 
@@ -15,6 +16,12 @@ with ``side`` +1 on the left legs, -1 on the right, ``fore_aft`` +1 front, -1
 rear: the legs of the sinking side and end lengthen, the others shorten, and
 the feet step toward the side the trunk falls to. On a slope the same law
 levels the trunk (front legs shorter uphill, longer downhill).
+
+Descending modulation: a turn's lean is wanted, not a disturbance, so the
+corrections are scaled by ``1 - steering_relief x |steering|`` (the drive's
+steering; reflex gains are set by descending commands in animals too, e.g.
+Prochazka 1989). Measured on the evolved Go2 trot: without the relief the reflex
+tips the robot over in hard turns (steering +-1).
 """
 
 from __future__ import annotations
@@ -35,16 +42,21 @@ class PostureGains:
     Attributes:
         roll_gain: leg-length change per rad of roll [1/rad, [0, 5]]; default 1.0.
         pitch_gain: leg-length change per rad of pitch [1/rad, [0, 5]]; default 1.0.
-        rate_gain: the same per rad/s of roll or pitch rate [s/rad, [0, 0.5]]; default 0.05.
+        rate_gain: the same per rad/s of roll or pitch rate [s/rad, [0, 0.5]]; default 0.02.
+        deadband: roll and pitch below this are the gait's own sway, not corrected
+            [rad, [0, 0.5]]; default 0.05.
         abd_gain: abduction per unit of the roll correction [-, [0, 3]]; default 0.5.
         limit: largest correction of any one command [-, [0, 1]]; default 0.4.
+        steering_relief: how much the drive's steering turns the reflex down [-, [0, 1]]; default 1.
     """
 
     roll_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of roll")
     pitch_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of pitch")
-    rate_gain: float = param(0.05, "s/rad", 0.0, 0.5, "leg length per rad/s")
+    rate_gain: float = param(0.02, "s/rad", 0.0, 0.5, "leg length per rad/s")
+    deadband: float = param(0.05, "rad", 0.0, 0.5, "sway left alone")
     abd_gain: float = param(0.5, "-", 0.0, 3.0, "abduction per unit roll correction")
     limit: float = param(0.4, "-", 0.0, 1.0, "largest correction")
+    steering_relief: float = param(1.0, "-", 0.0, 1.0, "reflex turned down per unit |steering|")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -68,8 +80,12 @@ class Posture(Reflex):
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
+        scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
+        if scale <= 0.0:
+            return
         w = s.angular_velocity
-        r = g.roll_gain * s.roll + g.rate_gain * float(w[0])
-        p = g.pitch_gain * s.pitch + g.rate_gain * float(w[1])
-        delta = np.clip(r * self._roll_map + p * self._pitch_map, -g.limit, g.limit)
+        db = g.deadband
+        r = g.roll_gain * (s.roll - min(max(s.roll, -db), db)) + g.rate_gain * float(w[0])
+        p = g.pitch_gain * (s.pitch - min(max(s.pitch, -db), db)) + g.rate_gain * float(w[1])
+        delta = np.clip(scale * (r * self._roll_map + p * self._pitch_map), -g.limit, g.limit)
         signals.command = signals.command + delta

@@ -6,8 +6,10 @@ lifts the foot over the obstacle (the stumbling corrective reaction, Forssberg
 correction do the same on robots.
 
 Rule, per leg: when its foot touches the ground while the leg's phase is in
-swing, outside ``touchdown_window`` of the stance start (a touchdown that early
-is an obstacle, not the ground), the reflex fires for ``duration_s``::
+swing, more than ``liftoff_window`` after the stance's end (a foot still
+leaving the ground is not blocked) and more than ``touchdown_window`` before
+the next stance (a touchdown that early is the ground, not an obstacle), the
+reflex fires for ``duration_s``::
 
     length += lift x (1 - t / duration_s)       (+ shortens: the foot rises)
     delta_phase = -slow x dt                      (rad; the swing lasts longer)
@@ -35,12 +37,15 @@ class StumbleGains:
         slow: phase slowing while it lasts [rad/s, [0, 30]]; default 6.
         touchdown_window: phase before the stance start in which a contact is a
             touchdown, not a stumble [rad, [0, 3]]; default 0.6.
+        liftoff_window: phase after the stance end in which a contact is the foot
+            still leaving the ground [rad, [0, 3]]; default 0.8.
     """
 
     lift: float = param(0.4, "-", 0.0, 1.0, "extra leg shortening")
     duration_s: float = param(0.15, "s", 0.0, 1.0, "response duration", open_low=True)
     slow: float = param(6.0, "rad/s", 0.0, 30.0, "phase slowing")
     touchdown_window: float = param(0.6, "rad", 0.0, 3.0, "touchdown window")
+    liftoff_window: float = param(0.8, "rad", 0.0, 3.0, "liftoff window")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -66,8 +71,9 @@ class Stumble(Reflex):
         contact = signals.state.foot_contacts
         if contact.any():
             theta = w.stance_phase(w.cpg.phases)
-            # swing: beyond the stance's end and before the touchdown window
-            swinging = (theta > w.stance_half_width) | (theta < -w.stance_half_width - g.touchdown_window)
+            # mid-swing: past the liftoff window after the stance's end, before the touchdown window
+            swinging = (theta > w.stance_half_width + g.liftoff_window) | (
+                theta < -w.stance_half_width - g.touchdown_window)
             new = contact & swinging & (self.left_s <= 0.0)
             if new.any():
                 self.left_s[new] = g.duration_s
