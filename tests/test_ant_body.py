@@ -33,14 +33,19 @@ def _in_trunk(body, point):
     return rot.T @ (point - d.xpos[body._trunk_id])
 
 
-def test_trots_forward_without_falling():
+def test_trots_forward_without_falling_and_straight_with_its_heading_held():
+    from spinalcpg.brainstem.heading import HeadingController
+
     body, cpg = make_walker("ant", "trot")  # the shipped trot on its own profile
     assert body.joints_per_leg == 2 and cpg.n_actuators == 8
     result = run_rollout(body, cpg, 5.0, seed=0, perturbation=0.5)
     assert result.falls == 0
     assert result.mean_forward_speed_mps > 1.3, result
-    assert result.lateral_drift_m < 0.05 * result.distance_m
     assert abs(result.heading_change_deg) < 10.0
+    held = run_rollout(body, cpg, 5.0, seed=0, perturbation=0.5, descending=HeadingController())
+    assert held.falls == 0 and held.mean_forward_speed_mps > 1.3
+    assert held.lateral_drift_m < 0.05 * held.distance_m
+    assert abs(held.heading_change_deg) < 5.0
 
 
 @pytest.mark.parametrize("leg", LEGS)

@@ -45,6 +45,8 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
                         help="start standing, or in a random orientation as dm_control's tasks (default upright)")
     parser.add_argument("--feedback-delay", type=float, default=0.0, metavar="S",
                         help="sensory delay of every control stage (s, 0..1, default 0)")
+    parser.add_argument("--hold-heading", action="store_true",
+                        help="the brainstem holds the start heading by steering (excludes --steering)")
     parser.add_argument("--reflexes", default="default", metavar="LIST",
                         help="all, none, default or names: load, stumble, posture, support, righting "
                              "(default: default)")
@@ -57,7 +59,7 @@ def conditions_from(args: argparse.Namespace, steering: float = 0.0):
     try:
         return Conditions(terrain=args.terrain, kick_mps=args.kick, friction=args.friction, payload_kg=args.payload,
                           start=args.start, feedback_delay_s=args.feedback_delay, reflexes=args.reflexes,
-                          steering=steering)
+                          steering=steering, hold_heading=args.hold_heading)
     except ValueError as exc:
         raise ValueError(f"bad condition option: {exc}") from None
 

@@ -2,8 +2,8 @@
 
 Every condition of the issue's table (boxes, rough ground, kicks, slopes,
 friction, payload, held steering, random starts, delayed feedback) for
-``--seeds`` seeds of ``--seconds`` each, with the default reflexes and with
-none (``--ablation``: also each default reflex off in turn). Rollouts are spread
+``--seeds`` seeds of ``--seconds`` each, with the default reflexes, none and all
+(``--ablation``: also each reflex alone and all but each one). Rollouts are spread
 over local processes (``--workers``) or Ray (``--backend ray``). Writes a CSV and
 a figure.
 
@@ -35,7 +35,7 @@ def add_parser(sub) -> None:
     p.add_argument("--variant", default=None, metavar="NAME", help="a shipped variant of the trot")
     p.add_argument("--seeds", type=int, default=10, help="seeds per cell; random starts use 5x (default 10)")
     p.add_argument("--seconds", type=float, default=20.0, help="length of each run (s, default 20)")
-    p.add_argument("--ablation", action="store_true", help="also each default reflex off in turn")
+    p.add_argument("--ablation", action="store_true", help="also each reflex alone, and all but each one")
     p.add_argument("--only", default=None, metavar="LIST",
                    help=f"comma-separated conditions (default all): {'; '.join(CONDITION_NAMES)}")
     p.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")

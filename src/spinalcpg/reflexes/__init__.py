@@ -28,8 +28,9 @@ from spinalcpg.reflexes.support import Support
 
 #: Reflex name -> class, in the order they run after the CPG.
 REFLEXES: dict[str, type[Reflex]] = {cls.name: cls for cls in (LoadFeedback, Stumble, Posture, Support, Righting)}
-#: The reflexes on by default (``--reflexes default``).
-DEFAULT_REFLEXES: tuple[str, ...] = ("load", "stumble", "posture", "support", "righting")
+#: The reflexes on by default (``--reflexes default``): those that helped somewhere without costing
+#: flat speed or turning on the shipped trots (``spinalcpg robustness --ablation``; README, "Reflexes").
+DEFAULT_REFLEXES: tuple[str, ...] = ("posture",)
 
 
 def reflex_names(spec) -> tuple[str, ...]:

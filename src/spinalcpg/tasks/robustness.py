@@ -20,7 +20,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z
-from spinalcpg.reflexes import DEFAULT_REFLEXES
+from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES
 from spinalcpg.tasks.walk import Conditions, run_walk, walker_for
 
 #: Upright again within this long after a random start (s).
@@ -62,10 +62,12 @@ CONDITION_NAMES: tuple[str, ...] = tuple(c.name for c in CONDITIONS)
 
 
 def reflex_sets(ablation: bool) -> list[tuple[str, tuple[str, ...]]]:
-    """``(label, reflex names)``: the defaults and none, plus each default off in turn with ``ablation``."""
-    sets = [("default", DEFAULT_REFLEXES), ("none", ())]
+    """``(label, reflex names)``: the defaults, none and all; with ``ablation`` also each reflex alone
+    (``only:NAME``) and all but each one (``-NAME``): what each buys, and what the others lose without it."""
+    sets = [("default", DEFAULT_REFLEXES), ("none", ()), ("all", tuple(REFLEXES))]
     if ablation:
-        sets += [(f"-{name}", tuple(n for n in DEFAULT_REFLEXES if n != name)) for name in DEFAULT_REFLEXES]
+        sets += [(f"only:{name}", (name,)) for name in REFLEXES]
+        sets += [(f"-{name}", tuple(n for n in REFLEXES if n != name)) for name in REFLEXES]
     return sets
 
 

@@ -12,6 +12,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
+from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
@@ -37,6 +38,8 @@ class Conditions:
         feedback_delay_s: sensory delay of every control stage (s, [0, 1]); default 0.
         reflexes: ``"default"``, ``"all"``, ``"none"`` or names (see :mod:`spinalcpg.reflexes`).
         steering: held steering, [-1, 1], + turns right; default 0.
+        hold_heading: the brainstem holds the start heading (from the IMU's yaw) by steering
+            (:class:`~spinalcpg.brainstem.heading.HeadingController`); excludes ``steering``.
     """
 
     terrain: str = "flat"
@@ -47,6 +50,7 @@ class Conditions:
     feedback_delay_s: float = 0.0
     reflexes: str | tuple[str, ...] = "default"
     steering: float = 0.0
+    hold_heading: bool = False
 
     def __post_init__(self) -> None:
         parse_terrain(self.terrain)
@@ -56,6 +60,10 @@ class Conditions:
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
         object.__setattr__(self, "reflexes", reflex_names(self.reflexes))
+        if not isinstance(self.hold_heading, bool):
+            raise ValueError(f"hold_heading must be True or False, got {self.hold_heading!r}")
+        if self.hold_heading and self.steering:
+            raise ValueError(f"hold_heading and steering ({self.steering!r}) exclude each other")
         self.scene(0)  # checks friction and payload
 
     def scene(self, seed: int) -> Scene:
@@ -79,6 +87,8 @@ class Conditions:
             parts.append(f"delay {1000 * self.feedback_delay_s:g} ms")
         if self.steering:
             parts.append(f"steering {self.steering:+g}")
+        if self.hold_heading:
+            parts.append("heading held")
         parts.append("reflexes " + ("+".join(self.reflexes) or "none"))
         return ", ".join(parts)
 
@@ -98,7 +108,8 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     ``rollout_kwargs`` go to :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
+    drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
     return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
-                       descending=Drive(steering=conditions.steering),
+                       descending=drive,
                        reflexes=make_reflexes(conditions.reflexes, body, cpg), disturbances=disturbances,
                        start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)
