@@ -24,6 +24,9 @@ def test_every_terrain_builds_on_every_robot_and_the_robot_stands_on_it(robot, t
     for _ in range(50):
         body.step(np.zeros(body.n_commands))
     assert body.state().up_z > 0.9  # standing still on the start pad
+    terrain = mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_GEOM, TERRAIN_NAME)
+    touching = {int(g) for pair in body.data.contact.geom[: body.data.ncon] for g in pair}
+    assert terrain in touching  # on the terrain, not on the floor beneath it
 
 
 def test_grids_are_flat_on_the_start_pad_and_reach_their_height():

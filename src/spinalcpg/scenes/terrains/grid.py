@@ -29,6 +29,9 @@ START_PAD_M: float = 0.8
 FLOOR_GAP_M: float = 0.01
 #: Depth of the height field's solid base below its lowest point (m).
 BASE_DEPTH_M: float = 0.1
+#: Contact settings the terrain copies from the model's floor.
+CONTACT_ATTRIBUTES: tuple[str, ...] = ("contype", "conaffinity", "condim", "friction", "solref", "solimp",
+                                       "priority", "margin", "gap")
 _RGBA = (0.45, 0.5, 0.45, 1.0)
 
 
@@ -76,7 +79,12 @@ class HeightGrid:
         return min(0.0, float(self.heights.min())) - FLOOR_GAP_M
 
     def add_to(self, spec: mujoco.MjSpec, name: str, floor_geoms: list) -> None:
-        """Add the grid to ``spec`` as height field ``name`` and lower ``floor_geoms`` under it."""
+        """Add the grid to ``spec`` as height field ``name`` and lower ``floor_geoms`` under it.
+
+        The height field takes the contact settings of the model's own floor (the first of
+        ``floor_geoms``): a model's geom defaults may leave a new geom unable to touch the robot
+        (Gymnasium's Ant gives every geom ``conaffinity 0`` and only its floor 1).
+        """
         low, high = float(self.heights.min()), float(self.heights.max())
         span = max(high - low, 1e-6)
         nrow, ncol = self.heights.shape
@@ -84,8 +92,12 @@ class HeightGrid:
         half_y = 0.5 * (nrow - 1) * self.resolution_m
         spec.add_hfield(name=name, size=[half_x, half_y, span, BASE_DEPTH_M], nrow=nrow, ncol=ncol,
                         userdata=((self.heights - low) / span).ravel().tolist())
-        spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=name,
-                                pos=[self.x0 + half_x, self.y0 + half_y, low], rgba=list(_RGBA))
+        geom = spec.worldbody.add_geom(name=name, type=mujoco.mjtGeom.mjGEOM_HFIELD, hfieldname=name,
+                                       pos=[self.x0 + half_x, self.y0 + half_y, low], rgba=list(_RGBA))
+        if floor_geoms:
+            like = floor_geoms[0]
+            for attribute in CONTACT_ATTRIBUTES:
+                setattr(geom, attribute, getattr(like, attribute))
         for geom in floor_geoms:
             geom.pos = [geom.pos[0], geom.pos[1], self.floor_z]
 
