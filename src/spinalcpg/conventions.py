@@ -107,6 +107,18 @@ def up_z_from_quaternion(quat: np.ndarray) -> float:
     return 1.0 - 2.0 * (x * x + y * y)
 
 
+def attitude_from_quaternion(quat: np.ndarray) -> tuple[float, float, float, float]:
+    """``(yaw, up_z, roll, pitch)`` of a MuJoCo ``[w, x, y, z]`` quaternion in one pass (the body
+    state's hot path): the values of :func:`yaw_from_quaternion`, :func:`up_z_from_quaternion`
+    and :func:`roll_pitch_from_quaternion`."""
+    w, x, y, z = quat.tolist()
+    xx_yy = x * x + y * y
+    yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
+    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * xx_yy)
+    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
+    return yaw, 1.0 - 2.0 * xx_yy, roll, pitch
+
+
 def roll_pitch_from_quaternion(quat: np.ndarray) -> tuple[float, float]:
     """The trunk's attitude as an IMU gives it: ``(roll, pitch)`` (rad), Z-Y-X Euler angles.
 

@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from spinalcpg.conventions import LEGS, roll_pitch_from_quaternion, up_z_from_quaternion, yaw_from_quaternion
+from spinalcpg.conventions import LEGS, attitude_from_quaternion
 
 #: How a reset may start the robot (see :meth:`MujocoBody.reset`).
 STARTS: tuple[str, ...] = ("upright", "random")
@@ -30,9 +30,12 @@ RAISE_STEP_M: float = 0.01
 MAX_RAISE_STEPS: int = 100
 
 
-@dataclass(frozen=True)
+@dataclass
 class BodyState:
     """A snapshot of the robot: what its sensors measure, and where it is in the world.
+
+    Treat it as read-only: the control stages pass it along and a sensory delay keeps it
+    (it is not frozen only because a frozen dataclass costs 4 us more to build, every step).
 
     What a real robot senses (the control stages read these):
 
@@ -143,7 +146,7 @@ class MujocoBody:
         self.standing_height = self.state().height
 
     #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
-    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_trunk_xmat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity",
+    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_trunk_xmat_flat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity",
               "_power_rows")
 
     def _bind_views(self) -> None:
@@ -151,7 +154,7 @@ class MujocoBody:
         self._power_rows = list(self._power)
         d = self.data
         self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
-        self._trunk_xmat = d.xmat[self._trunk_id].reshape(3, 3)
+        self._trunk_xmat_flat = d.xmat[self._trunk_id]
         self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = d.ctrl
         self._force, self._velocity = d.actuator_force, d.actuator_velocity
@@ -238,28 +241,30 @@ class MujocoBody:
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions."""
         d = self.data
-        quat = self._trunk_xquat
         vel = np.empty(6)
         mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, self._trunk_id, vel, 0)
         position = self._trunk_xpos.copy()
         x, y, z = position.tolist()
-        roll, pitch = roll_pitch_from_quaternion(quat)
+        yaw, up_z, roll, pitch = attitude_from_quaternion(self._trunk_xquat)
+        wx, wy, wz = vel[:3].tolist()
+        r = self._trunk_xmat_flat.tolist()  # world -> trunk frame: R^T w, in Python floats
         forces = self.foot_forces()
         return BodyState(
             time=d.time,
             position=position,
-            yaw=yaw_from_quaternion(quat),
-            up_z=up_z_from_quaternion(quat),
+            yaw=yaw,
+            up_z=up_z,
             height=z - self.ground_height(x, y),
             linear_velocity=vel[3:],
-            yaw_rate=float(vel[2]),
+            yaw_rate=wz,
             joint_positions=self._qpos[self._qpos_adr],  # fancy indexing: copies
             joint_velocities=self._qvel[self._qvel_adr],
             foot_contacts=forces > 0.0,
             foot_forces=forces,
             roll=roll,
             pitch=pitch,
-            angular_velocity=vel[:3] @ self._trunk_xmat,  # world -> trunk frame: R^T w
+            angular_velocity=np.array([r[0] * wx + r[3] * wy + r[6] * wz, r[1] * wx + r[4] * wy + r[7] * wz,
+                                       r[2] * wx + r[5] * wy + r[8] * wz]),
         )
 
     def foot_contacts(self) -> np.ndarray:
