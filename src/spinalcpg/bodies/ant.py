@@ -64,14 +64,13 @@ Falls
 
 from __future__ import annotations
 
-import importlib.util
 import os
-from dataclasses import dataclass, fields
+from dataclasses import dataclass
 
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.bodies.base import MujocoBody, check_control_dt, package_folder
 from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_2, LEGS
 from spinalcpg.params import check_number
@@ -135,22 +134,17 @@ class AntProfile:
     def __post_init__(self) -> None:
         lo, hi = ANKLE_TIP_RANGE
         limits = {
-            "control_dt": (ANT_TIMESTEP, 0.1, False),
             "kp": (0.0, 2000.0, True),
             "kd": (0.0, 200.0, False),
             "hip_scale": (0.0, HIP_LIMIT, True),
             "knee_scale": (0.0, 0.5 * (hi - lo), True),
             "knee_neutral": (lo, hi, False),
         }
-        for f in fields(self):
-            value = getattr(self, f.name)
-            low, high, open_low = limits[f.name]
-            check_number(f.name, value, low, high, open_low)
-            object.__setattr__(self, f.name, float(value))
-        steps = self.control_dt / ANT_TIMESTEP
-        if abs(steps - round(steps)) > 1e-6:
-            raise ValueError(f"control_dt must be a whole multiple of the {ANT_TIMESTEP} s physics "
-                             f"timestep, got {self.control_dt!r}")
+        object.__setattr__(self, "control_dt", check_control_dt(self.control_dt, ANT_TIMESTEP))
+        for name, (low, high, open_low) in limits.items():
+            value = getattr(self, name)
+            check_number(name, value, low, high, open_low)
+            object.__setattr__(self, name, float(value))
         if self.knee_neutral - self.knee_scale < lo - 1e-9 or self.knee_neutral + self.knee_scale > hi + 1e-9:
             raise ValueError(
                 f"knee_neutral +- knee_scale must stay in the ankle range [{lo:.4f}, {hi:.4f}] rad, got "
@@ -160,10 +154,7 @@ class AntProfile:
 
 def ant_xml_path() -> str:
     """The installed ``gymnasium/envs/mujoco/assets/ant.xml`` (found without importing gymnasium)."""
-    spec = importlib.util.find_spec("gymnasium")
-    if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("the Ant needs the gymnasium package (pip install gymnasium)")
-    path = os.path.join(list(spec.submodule_search_locations)[0], "envs", "mujoco", "assets", "ant.xml")
+    path = os.path.join(package_folder("gymnasium", "the Ant"), "envs", "mujoco", "assets", "ant.xml")
     if not os.path.isfile(path):
         raise RuntimeError(f"the installed gymnasium has no Ant model at {path}")
     return path

@@ -329,6 +329,32 @@ class MujocoBody:
         self._ctrl += self._bias
 
 
+#: Longest control period a body accepts (s).
+MAX_CONTROL_DT_S: float = 0.1
+
+
+def check_control_dt(value, timestep: float) -> float:
+    """``value`` (s) as a float if it is a whole multiple of the physics ``timestep`` (s) in
+    ``[timestep, MAX_CONTROL_DT_S]``; ValueError naming ``control_dt`` otherwise (every profile's check)."""
+    ok = not isinstance(value, bool) and isinstance(value, (int, float, np.floating)) and math.isfinite(value)
+    steps = value / timestep if ok else 0.0
+    if not (ok and timestep - 1e-12 <= value <= MAX_CONTROL_DT_S + 1e-12 and abs(steps - round(steps)) <= 1e-6):
+        raise ValueError(f"control_dt must be a whole multiple of the {timestep} s physics timestep "
+                         f"in [{timestep:g}, {MAX_CONTROL_DT_S:g}] s, got {value!r}")
+    return float(value)
+
+
+def package_folder(package: str, what: str) -> str:
+    """The folder of the installed ``package`` (found without importing it); RuntimeError naming
+    ``what`` needs it when it is not installed."""
+    import importlib.util
+
+    spec = importlib.util.find_spec(package)
+    if spec is None or not spec.submodule_search_locations:
+        raise RuntimeError(f"{what} needs the {package} package (pip install {package})")
+    return list(spec.submodule_search_locations)[0]
+
+
 def flat_ground(x: float, y: float) -> float:  # noqa: ARG001 -- the same everywhere
     """The ground height of a flat floor: 0 m everywhere."""
     return 0.0

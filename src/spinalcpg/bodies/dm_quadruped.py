@@ -73,7 +73,6 @@ Loading
 
 from __future__ import annotations
 
-import importlib.util
 import os
 import xml.etree.ElementTree as ET
 from dataclasses import dataclass, fields
@@ -81,7 +80,7 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.bodies.base import MujocoBody, check_control_dt, package_folder
 from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
 
 #: Physics timestep of dm_control's quadruped (s).
@@ -188,21 +187,12 @@ class DmQuadrupedProfile:
                     f"range [{lo:g}, {hi:g}], got {channel}_neutral={neutral!r}, "
                     f"{channel}_scale={scale!r}"
                 )
-        dt = self.control_dt
-        steps = dt / DMQ_TIMESTEP
-        if not 0.005 - 1e-12 <= dt <= 0.1 + 1e-12 or abs(steps - round(steps)) > 1e-6:
-            raise ValueError(
-                f"control_dt must be a whole multiple of the {DMQ_TIMESTEP} s physics timestep "
-                f"in [0.005, 0.1] s, got {dt!r}"
-            )
+        object.__setattr__(self, "control_dt", check_control_dt(self.control_dt, DMQ_TIMESTEP))
 
 
 def _suite_dir() -> str:
     """The installed ``dm_control/suite`` folder, found without importing dm_control."""
-    spec = importlib.util.find_spec("dm_control")
-    if spec is None or not spec.submodule_search_locations:
-        raise RuntimeError("the dm_control quadruped needs the dm-control package (pip install dm-control)")
-    return os.path.join(list(spec.submodule_search_locations)[0], "suite")
+    return os.path.join(package_folder("dm_control", "the dm_control quadruped"), "suite")
 
 
 def dm_quadruped_xml() -> str:

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody
+from spinalcpg.bodies.base import MujocoBody, check_control_dt
 from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS
 
@@ -115,15 +115,7 @@ class Go2Profile:
                         f"{name} must be in {bracket}{lo:g}, {hi:g}] (each of abd, hip, knee), "
                         f"got {getattr(self, name)!r}"
                     )
-        if not _is_number(self.control_dt):
-            raise ValueError(f"control_dt must be a number of seconds, got {self.control_dt!r}")
-        dt = float(self.control_dt)
-        steps = dt / GO2_TIMESTEP
-        if not np.isfinite(dt) or not 0.002 - 1e-12 <= dt <= 0.1 + 1e-12 or abs(steps - round(steps)) > 1e-6:
-            raise ValueError(
-                f"control_dt must be a whole multiple of the {GO2_TIMESTEP} s physics timestep "
-                f"in [0.002, 0.1] s, got {self.control_dt!r}"
-            )
+        dt = check_control_dt(self.control_dt, GO2_TIMESTEP)
         object.__setattr__(self, "kp", kp)
         object.__setattr__(self, "kd", kd)
         object.__setattr__(self, "joint_scale", scale)
