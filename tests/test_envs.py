@@ -31,10 +31,12 @@ def test_go2_env_passes_the_env_checker(go2_env):
     check_env(go2_env.unwrapped, skip_render_check=True)
 
 
-def test_dm_quadruped_env_passes_the_env_checker():
-    env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=0.5)
+@pytest.mark.parametrize("env_id", [e.env_id for e in ROBOTS.values() if e.name != "go2"])
+def test_every_other_registered_env_passes_the_env_checker(env_id):
+    env = gym.make(env_id, target_speed_mps=0.5)
     check_env(env.unwrapped, skip_render_check=True)
-    assert env.observation_space.shape == (observation_size(12),)
+    n = env.unwrapped.body.n_commands
+    assert env.action_space.shape == (n,) and env.observation_space.shape == (observation_size(n),)
 
 
 def test_go2_env_spaces_reward_and_gate(go2_env):
