@@ -59,3 +59,19 @@ def test_upside_down_and_wrap():
     assert up_z_from_quaternion(np.array([0.0, 1.0, 0.0, 0.0])) == pytest.approx(-1.0)
     assert wrap_angle(3 * np.pi / 2) == pytest.approx(-np.pi / 2)
     assert wrap_angle(np.pi) == pytest.approx(np.pi)
+
+
+def test_attitude_signs_roll_right_side_down_pitch_nose_down():
+    import math
+
+    from spinalcpg.conventions import attitude_from_quaternion
+
+    a = 0.2
+    yaw, up_z, roll, pitch = attitude_from_quaternion(np.array([math.cos(a / 2), math.sin(a / 2), 0.0, 0.0]))
+    assert roll == pytest.approx(a) and pitch == pytest.approx(0.0) and yaw == pytest.approx(0.0)
+    assert up_z == pytest.approx(math.cos(a))
+    # about +y: the body's x axis (the nose) tips toward -z
+    _, _, roll, pitch = attitude_from_quaternion(np.array([math.cos(a / 2), 0.0, math.sin(a / 2), 0.0]))
+    assert pitch == pytest.approx(a) and roll == pytest.approx(0.0)
+    yaw, _, _, _ = attitude_from_quaternion(np.array([math.cos(a / 2), 0.0, 0.0, math.sin(a / 2)]))
+    assert yaw == pytest.approx(a)

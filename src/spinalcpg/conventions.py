@@ -91,27 +91,19 @@ def command_index(leg: str, joint: str, joints_per_leg: int) -> int:
     return LEGS.index(leg) * joints_per_leg + names.index(joint)
 
 
-def yaw_from_quaternion(quat: np.ndarray) -> float:
-    """Heading (rad, counter-clockwise about +z) from a MuJoCo ``[w, x, y, z]`` quaternion.
+def attitude_from_quaternion(quat: np.ndarray) -> tuple[float, float, float, float]:
+    """The trunk's attitude from a MuJoCo ``[w, x, y, z]`` quaternion: ``(yaw, up_z, roll, pitch)``.
 
-    This is the yaw of the body's x axis projected on the ground plane, which is
-    well defined whatever the roll and pitch (never read the heading off ``w``).
+    * yaw: heading (rad, counter-clockwise about +z), the yaw of the body's x axis projected
+      on the ground plane, well defined whatever the roll and pitch (never read it off ``w``);
+    * up_z: z component of the body's up axis in the world frame (1 upright, -1 upside down);
+    * roll, pitch: Z-Y-X Euler angles as an IMU gives them (rad): roll about the forward (+x)
+      axis, + when the right side is down; pitch about the left (+y) axis, + when the nose is
+      down; both 0 upright and level, pitch in [-pi/2, pi/2].
+
+    One pass over four floats: it runs every control step.
     """
     w, x, y, z = np.asarray(quat, dtype=float).tolist()
-    return math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
-
-
-def up_z_from_quaternion(quat: np.ndarray) -> float:
-    """z component of the body's up axis in the world frame (1 upright, -1 upside down)."""
-    _, x, y, _ = np.asarray(quat, dtype=float).tolist()
-    return 1.0 - 2.0 * (x * x + y * y)
-
-
-def attitude_from_quaternion(quat: np.ndarray) -> tuple[float, float, float, float]:
-    """``(yaw, up_z, roll, pitch)`` of a MuJoCo ``[w, x, y, z]`` quaternion in one pass (the body
-    state's hot path): the values of :func:`yaw_from_quaternion`, :func:`up_z_from_quaternion`
-    and :func:`roll_pitch_from_quaternion`."""
-    w, x, y, z = quat.tolist()
     xx_yy = x * x + y * y
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * xx_yy)
@@ -119,17 +111,14 @@ def attitude_from_quaternion(quat: np.ndarray) -> tuple[float, float, float, flo
     return yaw, 1.0 - 2.0 * xx_yy, roll, pitch
 
 
-def roll_pitch_from_quaternion(quat: np.ndarray) -> tuple[float, float]:
-    """The trunk's attitude as an IMU gives it: ``(roll, pitch)`` (rad), Z-Y-X Euler angles.
+def yaw_from_quaternion(quat: np.ndarray) -> float:
+    """Heading (rad, counter-clockwise about +z): see :func:`attitude_from_quaternion`."""
+    return attitude_from_quaternion(quat)[0]
 
-    Roll is about the trunk's forward (+x) axis, + when the right side is down
-    (the left side up); pitch about its left (+y) axis, + when the nose is down.
-    Both are 0 upright and level; pitch is in [-pi/2, pi/2], roll in (-pi, pi].
-    """
-    w, x, y, z = np.asarray(quat, dtype=float).tolist()
-    roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * (x * x + y * y))
-    pitch = math.asin(max(-1.0, min(1.0, 2.0 * (w * y - z * x))))
-    return roll, pitch
+
+def up_z_from_quaternion(quat: np.ndarray) -> float:
+    """z component of the body's up axis (1 upright, -1 upside down): see :func:`attitude_from_quaternion`."""
+    return attitude_from_quaternion(quat)[1]
 
 
 def wrap_angle(angle: np.ndarray | float) -> np.ndarray | float:

@@ -44,7 +44,7 @@ class BodyState:
         joint_positions: actuated joint angles in command layout (rad).
         joint_velocities: the same joints' velocities (rad/s).
         roll: trunk roll (rad, + right side down), from the IMU's attitude
-            (:func:`~spinalcpg.conventions.roll_pitch_from_quaternion`).
+            (:func:`~spinalcpg.conventions.attitude_from_quaternion`).
         pitch: trunk pitch (rad, + nose down).
         up_z: z component of the trunk's up axis (1 upright, < 0.3 fallen).
         angular_velocity: the trunk's angular velocity in its own frame
