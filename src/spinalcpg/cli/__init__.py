@@ -76,7 +76,7 @@ def build_parser() -> argparse.ArgumentParser:
 def main(argv: list[str] | None = None) -> int:
     parser = build_parser()
     args = parser.parse_args(join_negative_values(sys.argv[1:] if argv is None else list(argv)))
-    draw_always(args.progress)
+    draw_always(args.progress)  # for this command only: reset however it ends
     try:
         return int(args.run(args) or 0)
     except (ValueError, RuntimeError, OSError) as exc:
@@ -86,3 +86,5 @@ def main(argv: list[str] | None = None) -> int:
     except KeyboardInterrupt:
         print(f"spinalcpg {args.command}: interrupted", file=sys.stderr)
         return 130
+    finally:
+        draw_always(False)
