@@ -70,7 +70,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, check_control_dt, package_folder
+from spinalcpg.bodies.base import MujocoBody, centred_facing_forward, check_control_dt, package_folder
 from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_2, LEGS
 from spinalcpg.params import check_number
@@ -223,11 +223,4 @@ class AntBody(MujocoBody):
         d.ctrl[:] = self._bias
         for _ in range(int(round(SETTLE_S / m.opt.timestep))):
             mujoco.mj_step(m, d)
-        qpos = d.qpos.copy()
-        qpos[0:2] = 0.0
-        w, z = qpos[3], qpos[6]
-        norm = np.hypot(w, z)
-        if norm > 0:  # remove any residual yaw: keep only roll/pitch
-            q = qpos[3:7].copy()
-            mujoco.mju_mulQuat(qpos[3:7], np.array([w / norm, 0.0, 0.0, -z / norm]), q)
-        return qpos
+        return centred_facing_forward(d.qpos)

@@ -355,6 +355,19 @@ def package_folder(package: str, what: str) -> str:
     return list(spec.submodule_search_locations)[0]
 
 
+def centred_facing_forward(qpos: np.ndarray) -> np.ndarray:
+    """A settled pose (free joint ``qpos[0:7]``) moved over the origin with its residual yaw removed
+    (only roll and pitch kept), so that it faces exactly +x: a copy."""
+    qpos = qpos.copy()
+    qpos[0:2] = 0.0
+    w, z = qpos[3], qpos[6]
+    norm = np.hypot(w, z)
+    if norm > 0:
+        q = qpos[3:7].copy()
+        mujoco.mju_mulQuat(qpos[3:7], np.array([w / norm, 0.0, 0.0, -z / norm]), q)
+    return qpos
+
+
 def flat_ground(x: float, y: float) -> float:  # noqa: ARG001 -- the same everywhere
     """The ground height of a flat floor: 0 m everywhere."""
     return 0.0

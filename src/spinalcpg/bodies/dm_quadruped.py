@@ -80,7 +80,7 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, check_control_dt, package_folder
+from spinalcpg.bodies.base import MujocoBody, centred_facing_forward, check_control_dt, package_folder
 from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
 
 #: Physics timestep of dm_control's quadruped (s).
@@ -315,13 +315,4 @@ class DmQuadrupedBody(MujocoBody):
         d.act[:] = self._bias
         for _ in range(int(round(seconds / m.opt.timestep))):
             mujoco.mj_step(m, d)
-        qpos = d.qpos.copy()
-        # Keep the settled heading exactly along +x and centred on the origin.
-        qpos[0:2] = 0.0
-        w, z = qpos[3], qpos[6]
-        norm = np.hypot(w, z)
-        if norm > 0:  # remove any residual yaw: keep only roll/pitch (tiny anyway)
-            q = qpos[3:7].copy()
-            unyaw = np.array([w / norm, 0.0, 0.0, -z / norm])
-            mujoco.mju_mulQuat(qpos[3:7], unyaw, q)
-        return qpos
+        return centred_facing_forward(d.qpos)  # the heading exactly along +x, over the origin

@@ -21,6 +21,7 @@ from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.scenes import Scene, make_scene_body
 
 #: The variant ``fetch`` and ``learn`` prefer where a robot ships it: the hand-tuned Go2 trot
 #: (1.66 m/s), which turns and brakes reliably, where the evolved trot was selected for
@@ -119,14 +120,17 @@ def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:
 
 
 def build(robot: str, gait: str | None = None, config_path: str | None = None, variant: str | None = None,
-          **body_kwargs) -> tuple[MujocoBody, SpinalCPG, str]:
-    """(body, cpg, config source) for the options.
+          scene: Scene | None = None, **body_kwargs) -> tuple[MujocoBody, SpinalCPG, str]:
+    """(body, cpg, config source) for the options, in ``scene`` (:mod:`spinalcpg.scenes`) if given.
 
     A config whose metadata carries a ``body_profile`` (shipped configs do) sets
     the body's profile too.
     """
     config, meta, source = resolve_config(robot, gait, config_path, variant)
-    body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    if scene is None:
+        body = make_body(robot, profile=meta.get("body_profile"), **body_kwargs)
+    else:
+        body = make_scene_body(robot, scene, meta.get("body_profile"), **body_kwargs)
     return body, make_cpg(body, config), source
 
 

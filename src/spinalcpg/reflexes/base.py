@@ -29,6 +29,7 @@ from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.conventions import N_LEGS, TWO_PI, joint_names
 from spinalcpg.cpg.drive import Feedback
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.cpg.patterns import stance_centre
 
 #: Standard gravity (m/s^2).
 GRAVITY: float = 9.81
@@ -76,7 +77,7 @@ class Walker:
     def stance_phase(self, phases: np.ndarray) -> np.ndarray:
         """Each leg's phase measured from the middle of its stance (rad, (-pi, pi]); the stance is
         ``|value| <= pi x duty_factor`` (the hip retracting, see :mod:`spinalcpg.cpg.patterns`)."""
-        centre = -0.5 * math.pi + math.pi * self.cpg.config.duty_factor
+        centre = stance_centre(self.cpg.config.duty_factor)
         return np.mod(phases - centre + math.pi, TWO_PI) - math.pi
 
     @property

@@ -123,9 +123,10 @@ def run_rollout(
         raise ValueError(
             f"dt {dt!r} s does not match the body's control period {body.control_dt!r} s"
         )
-    check_layout(body, cpg)
     if stages is None:
-        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s)
+        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s)  # checks the layout
+    else:
+        check_layout(body, cpg)
     loop = ControlLoop(body, stages)
     rng = np.random.default_rng(seed)
     n_steps = int(round(seconds / body.control_dt))

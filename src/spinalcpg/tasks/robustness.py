@@ -15,6 +15,7 @@ backend (every work item is the pure function :func:`evaluate`).
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass, replace
 
 import numpy as np
@@ -77,8 +78,7 @@ def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: i
     row = CONDITIONS[CONDITION_NAMES.index(condition_name)]
     conditions = replace(row.conditions, reflexes=reflexes)
     if row.payload_fraction:
-        plain, _, _ = walker_for(robot, Conditions(), seed, config_path=config_path, variant=variant)
-        conditions = replace(conditions, payload_kg=row.payload_fraction * plain.mass)
+        conditions = replace(conditions, payload_kg=row.payload_fraction * _robot_mass(robot, config_path, variant))
     body, cpg, _ = walker_for(robot, conditions, seed, config_path=config_path, variant=variant)
     other_contact = [0]
 
@@ -94,6 +94,13 @@ def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: i
         success = result.falls == 0 and (row.rule == "survive" or other_contact[0] == 0)
     return {"success": bool(success), "speed_mps": result.mean_forward_speed_mps, "falls": result.falls,
             "other_contact_steps": other_contact[0]}
+
+
+@functools.cache
+def _robot_mass(robot: str, config_path: str | None, variant: str | None) -> float:
+    """The robot's own mass (kg) with the config's body profile (built once per process)."""
+    body, _, _ = walker_for(robot, Conditions(), 0, config_path=config_path, variant=variant)
+    return body.mass
 
 
 def _righted(trace, standing_height: float) -> bool:

@@ -16,10 +16,10 @@ from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
-from spinalcpg.presets import resolve_config
+from spinalcpg.presets import build
 from spinalcpg.reflexes import make_reflexes, reflex_names
 from spinalcpg.reflexes.delay import MAX_DELAY_S
-from spinalcpg.scenes import Scene, make_scene_body, parse_terrain
+from spinalcpg.scenes import Scene, parse_terrain
 from spinalcpg.sim.disturbances import MAX_KICK_MPS, LateralKicks
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
@@ -96,9 +96,7 @@ class Conditions:
 def walker_for(robot: str, conditions: Conditions, seed: int, gait: str | None = None,
                config_path: str | None = None, variant: str | None = None) -> tuple[MujocoBody, SpinalCPG, str]:
     """``(body, cpg, config source)`` of ``robot`` in the scene of ``conditions`` for ``seed``."""
-    config, meta, source = resolve_config(robot, gait, config_path, variant)
-    body = make_scene_body(robot, conditions.scene(seed), meta.get("body_profile"))
-    return body, SpinalCPG(body.n_commands, body.joints_per_leg, config), source
+    return build(robot, gait, config_path, variant, scene=conditions.scene(seed))
 
 
 def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
