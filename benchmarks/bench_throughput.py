@@ -9,8 +9,9 @@
    work (a standing robot steps about 2.5x faster than a trotting one).
 3. Full rollout: ``run_rollout`` (adds state read-out, fall checks and metrics).
 
-Prints physics steps per second of each and the ratios. The target of issue 3
-is closed loop >= 0.7 x raw.
+Prints physics steps per second of each (CPU time of this process, so that other
+processes on the machine count less) and the median ratio over repeats run back to
+back. The target (issue #11) is closed loop >= 0.7 x raw.
 
     python benchmarks/bench_throughput.py --robot go2 --seconds 10 [--variant handtuned] [--reflexes default]
 """
@@ -35,30 +36,30 @@ def closed_loop(loop, n_control):
     loop.reset()
     body = loop.body
     ctrls = np.empty((n_control, body.model.nu))
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for k in range(n_control):
         loop.step()
         ctrls[k] = body.data.ctrl
-    return time.perf_counter() - t0, ctrls
+    return time.process_time() - t0, ctrls
 
 
 def raw(body, ctrls):
     body.reset()
     m, d = body.model, body.data
     n_sub = body.n_substeps
-    t0 = time.perf_counter()
+    t0 = time.process_time()
     for ctrl in ctrls:
         d.ctrl[:] = ctrl
         for _ in range(n_sub):
             mujoco.mj_step(m, d)
-    return time.perf_counter() - t0
+    return time.process_time() - t0
 
 
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robot", default="go2", choices=ROBOTS)
     parser.add_argument("--seconds", type=float, default=10.0, help="simulated seconds per measurement")
-    parser.add_argument("--repeats", type=int, default=3, help="best of N (default 3)")
+    parser.add_argument("--repeats", type=int, default=7, help="repeats (default 7)")
     parser.add_argument("--variant", default=None, help="shipped config variant, e.g. handtuned (default: the default)")
     parser.add_argument("--reflexes", default="none", help="reflexes in the loop: none (default), default, all, names")
     args = parser.parse_args()
@@ -70,20 +71,21 @@ def main() -> None:
     loop = ControlLoop(body, standard_stages(body, cpg, reflexes=reflexes))
     n_control = int(round(args.seconds / body.control_dt))
     n_physics = n_control * body.n_substeps
-    best_loop = best_raw = best_rollout = np.inf
-    for _ in range(args.repeats):
-        loop_s, ctrls = closed_loop(loop, n_control)
-        best_loop = min(best_loop, loop_s)
-        best_raw = min(best_raw, raw(body, ctrls))
-        t0 = time.perf_counter()
+    loop_s, raw_s, rollout_s = [], [], []
+    for _ in range(args.repeats):  # each repeat back to back, so that a busy machine slows all three alike
+        seconds, ctrls = closed_loop(loop, n_control)
+        loop_s.append(seconds)
+        raw_s.append(raw(body, ctrls))
+        t0 = time.process_time()
         run_rollout(body, cpg, args.seconds, reflexes=reflexes)
-        best_rollout = min(best_rollout, time.perf_counter() - t0)
-    rate = {name: n_physics / s for name, s in
-            (("raw mj_step", best_raw), ("closed loop", best_loop), ("full rollout", best_rollout))}
+        rollout_s.append(time.process_time() - t0)
+    raw_rate = n_physics / np.array(raw_s)
     print(f"{args.robot}: {n_physics} physics steps ({body.model.opt.timestep * 1000:g} ms), "
-          f"control every {body.n_substeps} steps, reflexes {args.reflexes}, best of {args.repeats}")
-    for name, r in rate.items():
-        print(f"  {name:<14s}{r:>10,.0f} steps/s   ratio to raw {r / rate['raw mj_step']:.2f}")
+          f"control every {body.n_substeps} steps, reflexes {args.reflexes}, {args.repeats} repeats "
+          f"(CPU time of this process; ratio: the median of the repeats' ratios)")
+    for name, seconds in (("raw mj_step", raw_s), ("closed loop", loop_s), ("full rollout", rollout_s)):
+        rate = n_physics / np.array(seconds)
+        print(f"  {name:<14s}{np.median(rate):>10,.0f} steps/s   ratio to raw {np.median(rate / raw_rate):.2f}")
 
 
 if __name__ == "__main__":

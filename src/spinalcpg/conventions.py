@@ -101,9 +101,14 @@ def attitude_from_quaternion(quat: np.ndarray) -> tuple[float, float, float, flo
       axis, + when the right side is down; pitch about the left (+y) axis, + when the nose is
       down; both 0 upright and level, pitch in [-pi/2, pi/2].
 
-    One pass over four floats: it runs every control step.
+    See :func:`attitude_from_wxyz` (the same, from four floats).
     """
-    w, x, y, z = np.asarray(quat, dtype=float).tolist()
+    return attitude_from_wxyz(*np.asarray(quat, dtype=float).tolist())
+
+
+def attitude_from_wxyz(w: float, x: float, y: float, z: float) -> tuple[float, float, float, float]:
+    """:func:`attitude_from_quaternion` of the unit quaternion ``w + xi + yj + zk`` given as four
+    floats: one pass in Python floats, for the body's state read every control step."""
     xx_yy = x * x + y * y
     yaw = math.atan2(2.0 * (w * z + x * y), 1.0 - 2.0 * (y * y + z * z))
     roll = math.atan2(2.0 * (w * x + y * z), 1.0 - 2.0 * xx_yy)

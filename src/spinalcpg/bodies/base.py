@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 import mujoco
 import numpy as np
 
-from spinalcpg.conventions import LEGS, attitude_from_quaternion
+from spinalcpg.conventions import LEGS, attitude_from_wxyz
 
 #: How a reset may start the robot (see :meth:`MujocoBody.reset`).
 STARTS: tuple[str, ...] = ("upright", "random")
@@ -51,7 +51,8 @@ class BodyState:
             ``(roll rate, pitch rate, yaw rate)`` (rad/s), as a gyroscope gives it.
         yaw_rate: angular velocity about world +z (rad/s; negative = turning right).
         foot_contacts: per leg (FL, FR, RL, RR), whether the foot touches the ground.
-        foot_forces: per leg, the normal force of the ground on the foot (N, >= 0).
+        foot_forces: per leg, the ground's vertical reaction force on the foot (N, >= 0; > 0
+            whenever the foot touches), from a contact sensor per foot.
 
     (A state made by hand, e.g. in a test, may leave the last four at rest: no force, level, still.)
 
@@ -127,16 +128,22 @@ class MujocoBody:
                 f"{m.opt.timestep} s, got {self.control_dt!r}"
             )
         self._trunk_id = _name_to_id(m, mujoco.mjtObj.mjOBJ_BODY, self.trunk_body)
+        root = int(m.body_jntadr[self._trunk_id])
+        if root < 0 or m.jnt_type[root] != mujoco.mjtJoint.mjJNT_FREE or m.jnt_qposadr[root] != 0:
+            raise ValueError(f"the trunk body {self.trunk_body!r} must hang on the model's first joint, a free joint")
         self._foot_ids = np.array(
             [_name_to_id(m, mujoco.mjtObj.mjOBJ_GEOM, g) for g in self.foot_geoms]
         )
         joint_ids = [_name_to_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in self.state_joints]
         self._qpos_adr = m.jnt_qposadr[joint_ids]
         self._qvel_adr = m.jnt_dofadr[joint_ids]
+        # a run of consecutive addresses (every robot here) reads as a slice, 2 us faster than an index array
+        self._qpos_index = _as_slice(self._qpos_adr)
+        self._qvel_index = _as_slice(self._qvel_adr)
         # Lookups for foot_contacts: the floor (world) geoms, and the leg of each foot geom.
         self._floor_geoms = frozenset(np.flatnonzero(m.geom_bodyid == 0).tolist())
         self._foot_leg = {int(g): leg for leg, g in enumerate(self._foot_ids)}
-        self._contact_force = np.empty(6)
+        self._foot_sensors = _foot_sensor_slice(m)
         self.ground_height = flat_ground  # a scene's terrain replaces it (set_ground)
         self.mass = float(m.body_subtreemass[self._trunk_id])
         self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
@@ -146,15 +153,13 @@ class MujocoBody:
         self.standing_height = self.state().height
 
     #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
-    _VIEWS = ("_trunk_xpos", "_trunk_xquat", "_trunk_xmat_flat", "_qpos", "_qvel", "_ctrl", "_force", "_velocity",
-              "_power_rows")
+    _VIEWS = ("_root_qpos", "_root_qvel", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows")
 
     def _bind_views(self) -> None:
         """Views into MjData stay valid across mj_step; made once, they cost nothing per step."""
         self._power_rows = list(self._power)
         d = self.data
-        self._trunk_xpos, self._trunk_xquat = d.xpos[self._trunk_id], d.xquat[self._trunk_id]
-        self._trunk_xmat_flat = d.xmat[self._trunk_id]
+        self._root_qpos, self._root_qvel = d.qpos[:7], d.qvel[:6]  # the trunk's free joint
         self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = d.ctrl
         self._force, self._velocity = d.actuator_force, d.actuator_velocity
@@ -221,7 +226,8 @@ class MujocoBody:
         command = np.asarray(command, dtype=float)
         if command.shape != (self.n_commands,):
             raise ValueError(f"command must have shape ({self.n_commands},), got {command.shape}")
-        if not np.isfinite(command).all():
+        # a NaN or an infinity makes the sum non-finite (the cheap test; huge finite values may too)
+        if not math.isfinite(command.sum()) and not np.isfinite(command).all():
             raise ValueError(f"command must be finite, got {command}")
         # np.minimum/np.maximum: same result as np.clip, at half its call overhead
         self._ctrl_from_command(np.minimum(np.maximum(command, -1.0), 1.0))
@@ -239,32 +245,34 @@ class MujocoBody:
         return float(self._work.sum()) * self.model.opt.timestep
 
     def state(self) -> BodyState:
-        """The robot's state now, in the package's conventions."""
-        d = self.data
-        vel = np.empty(6)
-        mujoco.mj_objectVelocity(self.model, d, mujoco.mjtObj.mjOBJ_BODY, self._trunk_id, vel, 0)
-        position = self._trunk_xpos.copy()
-        x, y, z = position.tolist()
-        yaw, up_z, roll, pitch = attitude_from_quaternion(self._trunk_xquat)
-        wx, wy, wz = vel[:3].tolist()
-        r = self._trunk_xmat_flat.tolist()  # world -> trunk frame: R^T w, in Python floats
+        """The robot's state now, in the package's conventions.
+
+        Joint angles and velocities and the trunk's pose and velocity come from ``qpos`` and
+        ``qvel``, all at :attr:`BodyState.time`: the trunk's from its free joint (position of
+        the trunk frame's origin, world linear velocity, angular velocity in the trunk frame
+        as a gyroscope measures it). Foot forces come from the contacts of the last physics
+        step (MuJoCo finds contacts before it integrates: they are one physics step old).
+        """
+        x, y, z, w, qx, qy, qz = self._root_qpos.tolist()
+        vx, vy, vz, wx, wy, wz = self._root_qvel.tolist()
+        yaw, up_z, roll, pitch = attitude_from_wxyz(w, qx, qy, qz)
         forces = self.foot_forces()
         return BodyState(
-            time=d.time,
-            position=position,
-            yaw=yaw,
-            up_z=up_z,
-            height=z - self.ground_height(x, y),
-            linear_velocity=vel[3:],
-            yaw_rate=wz,
-            joint_positions=self._qpos[self._qpos_adr],  # fancy indexing: copies
-            joint_velocities=self._qvel[self._qvel_adr],
-            foot_contacts=forces > 0.0,
-            foot_forces=forces,
-            roll=roll,
-            pitch=pitch,
-            angular_velocity=np.array([r[0] * wx + r[3] * wy + r[6] * wz, r[1] * wx + r[4] * wy + r[7] * wz,
-                                       r[2] * wx + r[5] * wy + r[8] * wz]),
+            self.data.time,
+            np.array((x, y, z)),
+            yaw,
+            up_z,
+            z - self.ground_height(x, y),
+            np.array((vx, vy, vz)),
+            # world z of the trunk-frame rate: the third row of the trunk's rotation matrix
+            2.0 * (qx * qz - w * qy) * wx + 2.0 * (qy * qz + w * qx) * wy + up_z * wz,
+            self._qpos[self._qpos_index].copy(),  # copies: the state outlives this step
+            self._qvel[self._qvel_index].copy(),
+            forces > 0.0,
+            forces,
+            roll,
+            pitch,
+            np.array((wx, wy, wz)),
         )
 
     def foot_contacts(self) -> np.ndarray:
@@ -272,18 +280,13 @@ class MujocoBody:
         return self.foot_forces() > 0.0
 
     def foot_forces(self) -> np.ndarray:
-        """Per leg (FL, FR, RL, RR): the ground's normal force on the foot (N), summed over contacts."""
-        out = np.zeros(len(LEGS))
-        d = self.data
-        n = d.ncon
-        if n:  # a handful of contacts: a loop over them beats array bookkeeping
-            floor, foot_leg, wrench = self._floor_geoms, self._foot_leg, self._contact_force
-            for i, (a, b) in enumerate(d.contact.geom[:n].tolist()):
-                leg = foot_leg.get(b) if a in floor else foot_leg.get(a) if b in floor else None
-                if leg is not None:
-                    mujoco.mj_contactForce(self.model, d, i, wrench)
-                    out[leg] += max(wrench[0], 1e-9)  # touching counts, even at zero force
-        return out
+        """Per leg (FL, FR, RL, RR): the ground's vertical reaction force on the foot (N, >= 0), the
+        net over its contacts (a force plate's reading; on flat ground the normal force); a touching
+        foot reads > 0 even at zero force. From the foot sensors (:func:`add_foot_sensors`)."""
+        found_1, _, _, z_1, found_2, _, _, z_2, found_3, _, _, z_3, found_4, _, _, z_4 = (
+            self.data.sensordata[self._foot_sensors].tolist())
+        return np.array((max(-z_1, 1e-9) if found_1 else 0.0, max(-z_2, 1e-9) if found_2 else 0.0,
+                         max(-z_3, 1e-9) if found_3 else 0.0, max(-z_4, 1e-9) if found_4 else 0.0))
 
     def other_ground_contact(self) -> bool:
         """Whether any robot geom other than a foot (a shin, a knee, the trunk) touches the ground now."""
@@ -329,6 +332,31 @@ class MujocoBody:
         self._ctrl += self._bias
 
 
+#: What each foot sensor reports: the number of contacts found between the foot and the ground,
+#: then their net force (N, world frame, the foot's push on the ground), MuJoCo's ``netforce`` reduction.
+_FOUND_AND_FORCE = (1 << int(mujoco.mjtConDataField.mjCONDATA_FOUND)) | (1 << int(mujoco.mjtConDataField.mjCONDATA_FORCE))
+_NETFORCE = 3  # mjtConReduce: the net force of all matching contacts
+_FOOT_SENSOR_DIM = 4  # found, force x 3
+
+
+def foot_sensor_name(leg: str) -> str:
+    """Name of the contact sensor of ``leg``'s foot (see :func:`add_foot_sensors`)."""
+    return f"spinalcpg_foot_{leg}"
+
+
+def add_foot_sensors(spec: mujoco.MjSpec, foot_geoms: tuple[str, ...]) -> mujoco.MjSpec:
+    """Add to ``spec`` one MuJoCo contact sensor per foot (LEGS order): the contacts between the
+    foot geom and the ground (every geom of the world body: floor and terrain), their count and
+    net force, computed by MuJoCo in each step. Every robot's model spec carries them; the body's
+    :meth:`MujocoBody.foot_forces` reads them. Returns ``spec``."""
+    for leg, geom in zip(LEGS, foot_geoms, strict=True):
+        sensor = spec.add_sensor(name=foot_sensor_name(leg), type=mujoco.mjtSensor.mjSENS_CONTACT,
+                                 objtype=mujoco.mjtObj.mjOBJ_GEOM, objname=geom,
+                                 reftype=mujoco.mjtObj.mjOBJ_BODY, refname="world")
+        sensor.intprm[:3] = (_FOUND_AND_FORCE, _NETFORCE, 1)  # data, reduction, one (net) result
+    return spec
+
+
 #: Longest control period a body accepts (s).
 MAX_CONTROL_DT_S: float = 0.1
 
@@ -371,6 +399,26 @@ def centred_facing_forward(qpos: np.ndarray) -> np.ndarray:
 def flat_ground(x: float, y: float) -> float:  # noqa: ARG001 -- the same everywhere
     """The ground height of a flat floor: 0 m everywhere."""
     return 0.0
+
+
+def _foot_sensor_slice(m: mujoco.MjModel) -> slice:
+    """Where the foot sensors of :func:`add_foot_sensors` sit in ``sensordata``; ValueError if absent."""
+    ids = [mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, foot_sensor_name(leg)) for leg in LEGS]
+    if min(ids) < 0:
+        raise ValueError("the model lacks the foot contact sensors: build it from the robot's model spec "
+                         "(they carry them) or add them with spinalcpg.bodies.base.add_foot_sensors")
+    start = int(m.sensor_adr[ids[0]])
+    if (m.sensor_adr[ids] != start + _FOOT_SENSOR_DIM * np.arange(len(LEGS))).any():
+        raise ValueError("the foot contact sensors must be consecutive, as add_foot_sensors adds them")
+    return slice(start, start + _FOOT_SENSOR_DIM * len(LEGS))
+
+
+def _as_slice(addresses: np.ndarray) -> slice | np.ndarray:
+    """``addresses`` as a slice where they run consecutively, else as they are."""
+    first = int(addresses[0]) if len(addresses) else 0
+    if len(addresses) and (np.diff(addresses) == 1).all():
+        return slice(first, first + len(addresses))
+    return addresses
 
 
 def _name_to_id(model: mujoco.MjModel, kind: mujoco.mjtObj, name: str) -> int:
