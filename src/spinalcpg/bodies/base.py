@@ -334,7 +334,8 @@ class MujocoBody:
 
 #: What each foot sensor reports: the number of contacts found between the foot and the ground,
 #: then their net force (N, world frame, the foot's push on the ground), MuJoCo's ``netforce`` reduction.
-_FOUND_AND_FORCE = sum(1 << int(f) for f in (mujoco.mjtConDataField.mjCONDATA_FOUND, mujoco.mjtConDataField.mjCONDATA_FORCE))
+_FOUND_AND_FORCE = sum(1 << int(field) for field in (mujoco.mjtConDataField.mjCONDATA_FOUND,
+                                                    mujoco.mjtConDataField.mjCONDATA_FORCE))
 _NETFORCE = 3  # mjtConReduce: the net force of all matching contacts
 _FOOT_SENSOR_DIM = 4  # found, force x 3
 
