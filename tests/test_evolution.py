@@ -177,3 +177,29 @@ def test_ray_backend_gives_the_serial_result(genome, tmp_path):
         backend.close()
     assert ray_state.best_x == serial.best_x and ray_state.best_fitness == serial.best_fitness
     SpinalCPG.from_evolved(out, 12, 3)
+
+
+@pytest.mark.parametrize(("conditions", "reflexes", "match"), [
+    (("lava",), "none", "lava"), (("kick:hard",), "none", "kick"), (("boxes:0.06+rough:0.04",), "none", "two terrains"),
+    ((), "none", "conditions"), (("flat",), "telepathy", "telepathy")])
+def test_bad_conditions_are_refused_naming_them(conditions, reflexes, match):
+    with pytest.raises(ValueError, match=match):
+        EvolutionSettings("go2", "trot", conditions=conditions, reflexes=reflexes)
+
+
+def test_randomised_fitness_runs_every_seed_under_every_condition():
+    from spinalcpg.evolution.fitness import RolloutTask, evaluate_genome
+    from spinalcpg.sim.conditions import parse_conditions
+
+    config, meta = default_config("go2", "trot")  # the shipped trot on its own profile: it walks
+    genome = make_genome("go2", config, meta["body_profile"])
+
+    settings = EvolutionSettings("go2", "trot", seconds=4.0, conditions=("flat", "flat+kick:3"), reflexes="posture")
+    assert [c.kick_mps for c in settings.rollout_conditions()] == [0.0, 3.0]
+    assert parse_conditions("boxes:0.06+friction:0.3+payload:2", "posture").reflexes == ("posture",)
+    task = RolloutTask("go2", genome, settings.seconds, 0.5, FitnessWeights(), settings.rollout_conditions())
+    runs = evaluate_genome(task, genome.initial(), (5, 6))
+    assert len(runs) == 4  # 2 seeds x 2 conditions, seed-major
+    (_, flat), (_, kicked) = runs[:2]
+    assert flat["falls"] == 0
+    assert flat["lateral_drift_m"] < kicked["lateral_drift_m"]  # a 3 m/s kick at 3 s throws it sideways

@@ -33,7 +33,7 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
 
 
 def add_condition_options(parser: argparse.ArgumentParser) -> None:
-    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (see tasks.walk.Conditions)."""
+    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (see sim.conditions.Conditions)."""
     parser.add_argument("--terrain", default="flat",
                         help="flat, boxes:H, rough:H, slope:DEG or stairs:H (H in m; default flat)")
     parser.add_argument("--kick", type=float, default=0.0, metavar="MPS",
@@ -53,8 +53,8 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
 
 
 def conditions_from(args: argparse.Namespace, steering: float = 0.0):
-    """The :class:`~spinalcpg.tasks.walk.Conditions` the options ask for (ValueError naming a bad one)."""
-    from spinalcpg.tasks.walk import Conditions
+    """The :class:`~spinalcpg.sim.conditions.Conditions` the options ask for (ValueError naming a bad one)."""
+    from spinalcpg.sim.conditions import Conditions
 
     try:
         return Conditions(terrain=args.terrain, kick_mps=args.kick, friction=args.friction, payload_kg=args.payload,

@@ -8,7 +8,9 @@ offsets. Steering gains and everything else stay the base config's.
 
 Fitness per rollout: forward speed - fall, drift, heading and CoT penalties
 (see ``spinalcpg.evolution.fitness``), averaged over ``--seeds`` perturbed
-starts. The best config is written to ``--out`` and the checkpoint to
+starts, each run under every ``--conditions`` spec (default flat ground) with
+``--reflexes`` (default none): ``--conditions flat boxes:0.06 kick:1.5
+friction:0.3 --reflexes default`` evolves a robust gait. The best config is written to ``--out`` and the checkpoint to
 ``--checkpoint`` after every generation; ``--resume`` continues a run, Ctrl-C
 keeps the best so far.
 
@@ -62,6 +64,11 @@ def add_parser(sub) -> None:
     e.add_argument("--no-profile", action="store_true", help="do not search the body profile's gains")
     e.add_argument("--joint-scales", action="store_true", help="also search the profile's joint scales")
     e.add_argument("--offsets", action="store_true", help="also search the gait's phase offsets")
+    e.add_argument("--conditions", nargs="+", default=["flat"], metavar="SPEC",
+                   help="every seed runs under each: flat, boxes:H, rough:H, slope:DEG, stairs:H, kick:MPS, "
+                        "friction:MU, payload:KG, delay:S, steering:X, joined by + (default: flat)")
+    e.add_argument("--reflexes", default="none", metavar="LIST",
+                   help="reflexes of every rollout: none (default), default, all, or names")
     w = p.add_argument_group("fitness weights (per rollout, in m/s units)")
     w.add_argument("--w-fall", type=float, default=1.0, help="per fall (default 1)")
     w.add_argument("--w-drift", type=float, default=1.0, help="per m/s of lateral drift (default 1)")
@@ -91,12 +98,13 @@ def run(args) -> int:
                          joint_scales=args.joint_scales, offsets=args.offsets)
     weights = FitnessWeights(args.w_fall, args.w_drift, args.w_heading, args.w_cot, args.cot_target)
     settings = EvolutionSettings(args.robot, gait, args.seconds, args.seeds, args.popsize, args.sigma, args.seed,
-                                 args.perturbation, weights)
+                                 args.perturbation, weights, tuple(args.conditions), args.reflexes)
     budget = Budget(args.generations, args.minutes)
     checkpoint = args.checkpoint
     backend = make_backend(args.backend, args.workers, args.address)
     print(f"spinalcpg evolve: {args.robot} {gait} from {source}; {genome.size} genes, popsize {args.popsize}, "
-          f"{args.seeds} x {args.seconds:g} s rollouts per genome, {args.backend} backend, "
+          f"{args.seeds} seeds x {len(args.conditions)} conditions x {args.seconds:g} s rollouts per genome "
+          f"(reflexes {args.reflexes}), {args.backend} backend, "
           f"{backend.workers} worker(s)")
     try:
         state = evolve(settings, genome, backend, args.out, checkpoint, budget=budget, resume=args.resume,

@@ -23,7 +23,8 @@ from spinalcpg.cli.common import (
 )
 from spinalcpg.params import check_number
 from spinalcpg.progress import progress_bar
-from spinalcpg.tasks.walk import run_walk, walker_for
+from spinalcpg.sim.conditions import run_walk
+from spinalcpg.tasks.walk import walker_for
 from spinalcpg.viz.video import VIDEO_SUFFIXES
 
 

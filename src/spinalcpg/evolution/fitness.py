@@ -10,8 +10,11 @@ so a fall also costs the distance not walked), ``drift`` the lateral drift (m),
 ``heading`` the heading change (rad), ``T`` the duration (s) and ``CoT`` the
 mechanical cost of transport, capped at ``NO_MOVE_COT`` (which a robot that
 did not move gets), so that a robot that barely moves is not scored on the
-blow-up of energy / tiny distance. A genome's fitness is the mean score over its seeds, each
-seed starting from a randomly perturbed state (``perturbation``).
+blow-up of energy / tiny distance. A genome's fitness is the mean score over its rollouts:
+each seed starts from a randomly perturbed state (``perturbation``) under every one of the
+task's :class:`~spinalcpg.sim.conditions.Conditions` (flat ground and no reflexes by default;
+randomised terrain, kicks, friction, payload and reflexes for a robust gait), a random
+terrain laid out as one of :data:`TERRAIN_LAYOUTS` layouts picked by the seed.
 
 :func:`evaluate_genome` is a pure function of ``(task, x, seeds)``: the same
 arguments give the same scores on any backend and in any process.
@@ -27,15 +30,23 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spinalcpg.bodies import get_robot, make_body
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.evolution.genome import Genome
-from spinalcpg.sim.rollout import run_rollout
+from spinalcpg.scenes import Scene
+from spinalcpg.scenes.builder import body_on, scene_spec
+from spinalcpg.sim.conditions import Conditions, run_walk
 
 #: CoT charged to a rollout that did not move (no path to divide by), and the cap of every CoT.
 NO_MOVE_COT = 10.0
 #: Score of a genome that decodes to an invalid profile or config.
 INVALID_SCORE = -10.0
+#: Random terrains of a run are laid out in this many ways (picked by the rollout's seed), so that
+#: each process compiles each scene once and reuses it.
+TERRAIN_LAYOUTS = 4
+#: Compiled scene models kept per process (a Go2 on boxes is about 40 MB).
+MODEL_CACHE_SIZE = 16
+#: Flat ground, no reflexes: the fitness of a plain run.
+PLAIN = (Conditions(reflexes="none"),)
 #: Metrics of RolloutResult averaged into a genome's record.
 METRIC_KEYS = ("mean_forward_speed_mps", "distance_m", "lateral_drift_m", "heading_change_deg",
                "falls", "cost_of_transport", "energy_j")
@@ -87,6 +98,7 @@ class RolloutTask:
         seconds: rollout length (s), > 0.
         perturbation: start perturbation scale 0..1 (``MujocoBody.reset``).
         weights: fitness weights.
+        conditions: every seed runs once under each (default: flat ground, no reflexes).
     """
 
     robot: str
@@ -94,23 +106,28 @@ class RolloutTask:
     seconds: float
     perturbation: float
     weights: FitnessWeights
+    conditions: tuple[Conditions, ...] = PLAIN
 
 
 def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) -> list[tuple[float, dict | None]]:
-    """``(score, metrics)`` of one rollout of genome ``x`` per start seed in ``seeds``.
+    """``(score, metrics)`` of one rollout of genome ``x`` per start seed in ``seeds`` and condition of
+    the task (seed-major).
 
     A genome whose decoded config or profile is invalid scores
-    :data:`INVALID_SCORE` with metrics None on every seed.
+    :data:`INVALID_SCORE` with metrics None on every rollout.
     """
     try:
         config, profile = task.genome.decode(x)
-        body = _make_body(task.robot, profile)
+        bodies = [_make_body(task.robot, profile, c.scene(int(seed) % TERRAIN_LAYOUTS))
+                  for seed in seeds for c in task.conditions]
     except ValueError:
-        return [(INVALID_SCORE, None)] * len(seeds)
-    cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+        return [(INVALID_SCORE, None)] * (len(seeds) * len(task.conditions))
     out = []
-    for seed in seeds:
-        result = run_rollout(body, cpg, task.seconds, int(seed), perturbation=task.perturbation, stop_on_fall=True)
+    runs = ((int(seed), c) for seed in seeds for c in task.conditions)
+    for body, (seed, conditions) in zip(bodies, runs, strict=True):
+        cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+        result = run_walk(body, cpg, conditions, task.seconds, seed, perturbation=task.perturbation,
+                          stop_on_fall=True)
         metrics = result.to_dict()
         out.append((task.weights.score(metrics), metrics))
     return out
@@ -134,11 +151,13 @@ def mean_metrics(runs: list[dict | None]) -> dict | None:
     return out
 
 
-def _make_body(robot: str, profile: dict):
-    """The body with ``profile``; the robot's model is compiled once per process (and copied per body)."""
-    return make_body(robot, profile=profile, model=copy.deepcopy(_flat_model(robot)))
+def _make_body(robot: str, profile: dict, scene: Scene):
+    """The body with ``profile`` in ``scene``; each scene's model is compiled once per process (and copied per body)."""
+    model, grid = _scene_model(robot, scene)
+    return body_on(robot, copy.deepcopy(model), grid, profile)
 
 
-@functools.cache
-def _flat_model(robot: str):
-    return get_robot(robot).model_spec().compile()
+@functools.lru_cache(maxsize=MODEL_CACHE_SIZE)
+def _scene_model(robot: str, scene: Scene):
+    spec, grid = scene_spec(robot, scene)
+    return spec.compile(), grid

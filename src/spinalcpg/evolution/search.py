@@ -42,6 +42,7 @@ from spinalcpg.evolution.checkpoint import RunState, checkpoint_doc, read_checkp
 from spinalcpg.evolution.fitness import FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
 from spinalcpg.evolution.genome import Genome
 from spinalcpg.progress import progress_bar
+from spinalcpg.sim.conditions import Conditions, parse_conditions
 
 
 @dataclass(frozen=True)
@@ -57,6 +58,9 @@ class EvolutionSettings:
         seed: seeds cma and the rollout starts, >= 1. Default 1.
         perturbation: start perturbation scale [0, 1]. Default 0.5.
         weights: fitness weights.
+        conditions: condition specs (:func:`~spinalcpg.sim.conditions.parse_conditions`, e.g.
+            ``boxes:0.06+kick:1``); every seed runs under each. Default ``("flat",)``.
+        reflexes: the reflexes of every rollout (``none``, ``default``, ``all`` or names). Default none.
     """
 
     robot: str
@@ -68,8 +72,14 @@ class EvolutionSettings:
     seed: int = 1
     perturbation: float = 0.5
     weights: FitnessWeights = field(default_factory=FitnessWeights)
+    conditions: tuple[str, ...] = ("flat",)
+    reflexes: str = "none"
 
     def __post_init__(self) -> None:
+        object.__setattr__(self, "conditions", tuple(self.conditions))
+        if not self.conditions:
+            raise ValueError("conditions must name at least one condition, e.g. ('flat',)")
+        self.rollout_conditions()  # ValueError naming a bad spec or reflex
         checks = (
             ("seconds", math.isfinite(self.seconds) and self.seconds > 0, "a number > 0"),
             ("seeds", self.seeds >= 1, "an integer >= 1"),
@@ -84,6 +94,10 @@ class EvolutionSettings:
 
     def to_dict(self) -> dict:
         return dataclasses.asdict(self)
+
+    def rollout_conditions(self) -> tuple[Conditions, ...]:
+        """The :class:`~spinalcpg.sim.conditions.Conditions` of :attr:`conditions` with :attr:`reflexes`."""
+        return tuple(parse_conditions(spec, self.reflexes) for spec in self.conditions)
 
 
 @dataclass(frozen=True)
@@ -133,7 +147,8 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
     Raises:
         ValueError: resuming from a missing or mismatched checkpoint.
     """
-    task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights)
+    task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights,
+                       settings.rollout_conditions())
     identity = _identity(settings, genome)
     if resume:  # every field is checked before the fresh strategy takes the numbers
         fields, random_state, state = read_checkpoint(Path(checkpoint), identity, genome.size, settings.popsize)
@@ -170,7 +185,7 @@ def _generation(es, state: RunState, task: RolloutTask, settings: EvolutionSetti
     es.tell(xs, [-f for f in fitness])
     state.generation += 1
     state.genomes += len(xs)
-    state.rollouts += len(xs) * len(seeds)
+    state.rollouts += len(xs) * len(seeds) * len(task.conditions)
     i = int(np.argmax(fitness))
     if fitness[i] > state.best_fitness:
         state.best_fitness = fitness[i]

@@ -134,9 +134,14 @@ def make_scene_body(robot: str, scene: Scene = Scene(), profile: dict | None = N
         ValueError: for an unknown robot or a bad scene or profile field.
         RuntimeError: if the robot's model cannot be loaded.
     """
-    profile_obj = make_profile(robot, profile)
     spec, grid = scene_spec(robot, scene)
-    body = get_robot(robot).body_type(profile=profile_obj, model=spec.compile(), **kwargs)
+    return body_on(robot, spec.compile(), grid, profile, **kwargs)
+
+
+def body_on(robot: str, model: mujoco.MjModel, grid, profile: dict | None = None, **kwargs) -> MujocoBody:
+    """The body adapter of ``robot`` on ``model``, a compiled :func:`scene_spec` (the adapter may modify
+    it: pass a copy to keep it), standing on ``grid``, the scene's height grid (None: flat)."""
+    body = get_robot(robot).body_type(profile=make_profile(robot, profile), model=model, **kwargs)
     if grid is not None:
         body.set_ground(grid.height_at)
     return body

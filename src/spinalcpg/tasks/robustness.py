@@ -1,6 +1,6 @@
 """The robustness table: success rate against difficulty, with the reflexes on, off, and each off in turn.
 
-Each condition of :data:`CONDITIONS` is a :class:`~spinalcpg.tasks.walk.Conditions`
+Each condition of :data:`CONDITIONS` is a :class:`~spinalcpg.sim.conditions.Conditions`
 plus its success rule, run for ``seeds`` seeds (a random terrain and start per
 seed) with each reflex set:
 
@@ -22,7 +22,8 @@ import numpy as np
 
 from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z
 from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES
-from spinalcpg.tasks.walk import Conditions, run_walk, walker_for
+from spinalcpg.sim.conditions import Conditions, run_walk
+from spinalcpg.tasks.walk import walker_for
 
 #: Upright again within this long after a random start (s).
 RIGHTING_DEADLINE_S: float = 3.0

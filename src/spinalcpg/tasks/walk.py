@@ -1,113 +1,19 @@
-"""Walk: a robot walks under stated conditions (terrain, pushes, friction, payload, start, delay, reflexes).
+"""Walk: a robot in the scene of stated :class:`~spinalcpg.sim.conditions.Conditions`.
 
-:class:`Conditions` holds everything a walk is tested under, and
-:func:`run_walk` runs one seed of it: the scene is built for the seed (a
-random terrain is laid out by the same seed as the start perturbation), the
-reflexes for the body and its CPG, and the rollout runs with the kicks as
-disturbances. ``spinalcpg walk`` and ``spinalcpg robustness`` both go through it.
+:func:`walker_for` builds the shipped (or a given) config's body and CPG in the scene of the
+conditions for one seed; :func:`~spinalcpg.sim.conditions.run_walk` then runs it.
+``spinalcpg walk`` and ``spinalcpg robustness`` both go through them.
 """
 
 from __future__ import annotations
 
-from dataclasses import dataclass
-
-from spinalcpg.bodies.base import STARTS, MujocoBody
-from spinalcpg.brainstem.heading import HeadingController
-from spinalcpg.cpg.drive import Drive
+from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.cpg.network import SpinalCPG
-from spinalcpg.params import check_number
 from spinalcpg.presets import build
-from spinalcpg.reflexes import make_reflexes, reflex_names
-from spinalcpg.reflexes.delay import MAX_DELAY_S
-from spinalcpg.scenes import Scene, parse_terrain
-from spinalcpg.sim.disturbances import MAX_KICK_MPS, LateralKicks
-from spinalcpg.sim.metrics import RolloutResult
-from spinalcpg.sim.rollout import run_rollout
-
-
-@dataclass(frozen=True)
-class Conditions:
-    """What a walk is tested under.
-
-    Attributes:
-        terrain: ``flat``, ``boxes:H``, ``rough:H``, ``slope:DEG``, ``stairs:H`` (H in m); default flat.
-        kick_mps: lateral velocity kicks of this size every 3 s, alternating sides (m/s, [0, 10]); 0 none.
-        friction: ground sliding friction ([0.05, 3]), or None for the model's.
-        payload_kg: mass on the trunk (kg, [0, 500]); default 0.
-        start: ``"upright"`` or ``"random"`` (a random orientation, as dm_control's tasks start).
-        feedback_delay_s: sensory delay of every control stage (s, [0, 1]); default 0.
-        reflexes: ``"default"``, ``"all"``, ``"none"`` or names (see :mod:`spinalcpg.reflexes`).
-        steering: held steering, [-1, 1], + turns right; default 0.
-        hold_heading: the brainstem holds the start heading (from the IMU's yaw) by steering
-            (:class:`~spinalcpg.brainstem.heading.HeadingController`); excludes ``steering``.
-    """
-
-    terrain: str = "flat"
-    kick_mps: float = 0.0
-    friction: float | None = None
-    payload_kg: float = 0.0
-    start: str = "upright"
-    feedback_delay_s: float = 0.0
-    reflexes: str | tuple[str, ...] = "default"
-    steering: float = 0.0
-    hold_heading: bool = False
-
-    def __post_init__(self) -> None:
-        parse_terrain(self.terrain)
-        check_number("kick_mps", self.kick_mps, 0.0, MAX_KICK_MPS)
-        check_number("feedback_delay_s", self.feedback_delay_s, 0.0, MAX_DELAY_S)
-        check_number("steering", self.steering, -1.0, 1.0)
-        if self.start not in STARTS:
-            raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
-        object.__setattr__(self, "reflexes", reflex_names(self.reflexes))
-        if not isinstance(self.hold_heading, bool):
-            raise ValueError(f"hold_heading must be True or False, got {self.hold_heading!r}")
-        if self.hold_heading and self.steering:
-            raise ValueError(f"hold_heading and steering ({self.steering!r}) exclude each other")
-        self.scene(0)  # checks friction and payload
-
-    def scene(self, seed: int) -> Scene:
-        """The scene of seed ``seed`` (the terrain laid out by it)."""
-        return Scene(terrain=self.terrain, terrain_seed=int(seed), friction=self.friction,
-                     payload_kg=self.payload_kg)
-
-    @property
-    def label(self) -> str:
-        """A short description, e.g. ``boxes:0.06, kicks 1.5 m/s, reflexes load+posture``."""
-        parts = [self.terrain]
-        if self.kick_mps:
-            parts.append(f"kicks {self.kick_mps:g} m/s")
-        if self.friction is not None:
-            parts.append(f"friction {self.friction:g}")
-        if self.payload_kg:
-            parts.append(f"payload {self.payload_kg:g} kg")
-        if self.start != "upright":
-            parts.append(f"{self.start} start")
-        if self.feedback_delay_s:
-            parts.append(f"delay {1000 * self.feedback_delay_s:g} ms")
-        if self.steering:
-            parts.append(f"steering {self.steering:+g}")
-        if self.hold_heading:
-            parts.append("heading held")
-        parts.append("reflexes " + ("+".join(self.reflexes) or "none"))
-        return ", ".join(parts)
+from spinalcpg.sim.conditions import Conditions
 
 
 def walker_for(robot: str, conditions: Conditions, seed: int, gait: str | None = None,
                config_path: str | None = None, variant: str | None = None) -> tuple[MujocoBody, SpinalCPG, str]:
     """``(body, cpg, config source)`` of ``robot`` in the scene of ``conditions`` for ``seed``."""
     return build(robot, gait, config_path, variant, scene=conditions.scene(seed))
-
-
-def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
-             perturbation: float = 0.5, **rollout_kwargs) -> RolloutResult:
-    """One rollout of ``body`` and ``cpg`` (from :func:`walker_for`) under ``conditions``.
-
-    ``rollout_kwargs`` go to :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
-    """
-    disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
-    drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
-    return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
-                       descending=drive,
-                       reflexes=make_reflexes(conditions.reflexes, body, cpg), disturbances=disturbances,
-                       start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)
