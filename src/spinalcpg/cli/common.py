@@ -33,7 +33,7 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
 
 
 def add_condition_options(parser: argparse.ArgumentParser) -> None:
-    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (see sim.conditions.Conditions)."""
+    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (sim.conditions.Conditions)."""
     parser.add_argument("--terrain", default="flat",
                         help="flat, boxes:H, rough:H, slope:DEG or stairs:H (H in m; default flat)")
     parser.add_argument("--kick", type=float, default=0.0, metavar="MPS",
