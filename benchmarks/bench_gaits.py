@@ -1,0 +1,76 @@
+"""The gait table: every named gait on every robot, its speed, falls and the footfalls it really makes.
+
+For each robot and gait (:data:`spinalcpg.cpg.gaits.GAITS`) the default config
+(a shipped config of that gait, or the robot's trot with the gait's offsets, as
+``spinalcpg walk --gait G`` takes it) walks ``--seeds`` seeds x ``--seconds`` s
+open loop. The table gives the mean forward speed (m/s), falls, the footfall
+lags behind front-left measured from the foot contacts (cycles; FR, RL, RR;
+:mod:`spinalcpg.sim.footfalls`, circular mean over seeds) against the gait's,
+and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
+a lag error <= 0.1 for every gait on every robot.
+
+    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20]
+"""
+
+from __future__ import annotations
+
+import argparse
+
+import numpy as np
+
+from spinalcpg.bodies import ROBOTS
+from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.presets import build
+from spinalcpg.progress import progress_bar
+from spinalcpg.sim.footfalls import expected_lags, footfall_lags, lag_error, period_from_phases
+from spinalcpg.sim.rollout import run_rollout
+
+#: The issue's targets.
+MIN_SPEED_MPS = 0.5
+MAX_LAG_ERROR = 0.1
+
+
+def _circular_mean(lags: np.ndarray) -> np.ndarray:
+    """Mean over rows of lags in cycles, on the circle (NaN rows skipped)."""
+    lags = lags[~np.isnan(lags).any(axis=1)]
+    if not len(lags):
+        return np.full(lags.shape[1], np.nan)
+    return np.mod(np.angle(np.exp(2j * np.pi * lags).mean(axis=0)) / (2 * np.pi), 1.0)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=ROBOTS)
+    parser.add_argument("--gaits", nargs="+", default=list(GAITS), choices=list(GAITS))
+    parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
+    parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
+    args = parser.parse_args()
+    rows = []
+    with progress_bar(total=len(args.robots) * len(args.gaits) * args.seeds, desc="gaits", unit="run") as bar:
+        for robot in args.robots:
+            for gait in args.gaits:
+                body, cpg, source = build(robot, gait)
+                speeds, falls, lags = [], 0, []
+                for seed in range(args.seeds):
+                    result = run_rollout(body, cpg, args.seconds, seed, perturbation=0.5, record=True)
+                    trace = result.trace
+                    speeds.append(result.mean_forward_speed_mps)
+                    falls += result.falls
+                    period = period_from_phases(trace.time_s, trace.phases)
+                    lags.append(footfall_lags(trace.time_s, trace.foot_contacts, period))
+                    bar.update(1)
+                mean_lags = _circular_mean(np.array(lags))
+                rows.append((robot, gait, source, float(np.mean(speeds)), falls, mean_lags,
+                             lag_error(mean_lags, GAITS[gait])))
+    print(f"gait table: {args.seeds} seeds x {args.seconds:g} s, open loop, perturbation 0.5; "
+          f"targets >= {MIN_SPEED_MPS} m/s, 0 falls, lag error <= {MAX_LAG_ERROR} cycle")
+    print(f"{'robot':<14}{'gait':<8}{'speed':>7}{'falls':>6}  {'lags FR RL RR (want)':<34}{'error':>6}  ok  config")
+    for robot, gait, source, speed, falls, lags, error in rows:
+        want = expected_lags(GAITS[gait])
+        shown = " ".join(f"{v:.2f}" for v in lags[1:]) + " (" + " ".join(f"{v:.2f}" for v in want[1:]) + ")"
+        ok = speed >= MIN_SPEED_MPS and falls == 0 and error <= MAX_LAG_ERROR
+        print(f"{robot:<14}{gait:<8}{speed:>7.3f}{falls:>6}  {shown:<34}{error:>6.2f}  {'yes' if ok else 'no ':<3} {source}")
+
+
+if __name__ == "__main__":
+    main()
