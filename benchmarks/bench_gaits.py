@@ -68,8 +68,8 @@ def main() -> None:
     for robot, gait, source, speed, falls, lags, error in rows:
         want = expected_lags(GAITS[gait])
         shown = " ".join(f"{v:.2f}" for v in lags[1:]) + " (" + " ".join(f"{v:.2f}" for v in want[1:]) + ")"
-        ok = speed >= MIN_SPEED_MPS and falls == 0 and error <= MAX_LAG_ERROR
-        print(f"{robot:<14}{gait:<8}{speed:>7.3f}{falls:>6}  {shown:<34}{error:>6.2f}  {'yes' if ok else 'no ':<3} {source}")
+        ok = "yes" if speed >= MIN_SPEED_MPS and falls == 0 and error <= MAX_LAG_ERROR else "no"
+        print(f"{robot:<14}{gait:<8}{speed:>7.3f}{falls:>6}  {shown:<34}{error:>6.2f}  {ok:<3} {source}")
 
 
 if __name__ == "__main__":
