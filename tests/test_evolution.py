@@ -70,8 +70,8 @@ def test_decode_rejects_a_bad_vector(genome):
         genome.decode(np.full(genome.size, np.nan))
 
 
-def test_score_penalises_falls_drift_heading_and_cot():
-    w = FitnessWeights(fall=1.0, drift=2.0, heading=1.0, cot=0.5, cot_target=1.0)
+def test_score_penalises_falls_drift_heading_cot_and_footfalls():
+    w = FitnessWeights(fall=1.0, drift=2.0, heading=1.0, cot=0.5, cot_target=1.0, gait=2.0)
     base = {"duration_s": 10.0, "mean_forward_speed_mps": 1.5, "falls": 0, "lateral_drift_m": 0.0,
             "heading_change_deg": 0.0, "cost_of_transport": 0.8}
     assert w.score(base) == pytest.approx(1.5)
@@ -80,6 +80,7 @@ def test_score_penalises_falls_drift_heading_and_cot():
     assert w.score({**base, "heading_change_deg": math.degrees(-2.0)}) == pytest.approx(1.3)
     assert w.score({**base, "cost_of_transport": 2.0}) == pytest.approx(1.0)
     assert w.score({**base, "cost_of_transport": None}) < w.score({**base, "cost_of_transport": 2.0})
+    assert w.score({**base, "footfall_lag_error": 0.25}) == pytest.approx(1.0)
     with pytest.raises(ValueError, match="drift"):
         FitnessWeights(drift=-1.0)
 
@@ -203,3 +204,16 @@ def test_randomised_fitness_runs_every_seed_under_every_condition():
     (_, flat), (_, kicked) = runs[:2]
     assert flat["falls"] == 0
     assert flat["lateral_drift_m"] < kicked["lateral_drift_m"]  # a 3 m/s kick at 3 s throws it sideways
+
+
+def test_a_gait_weight_scores_the_footfalls_against_the_configs_offsets():
+    from spinalcpg.evolution.fitness import RolloutTask, evaluate_genome
+
+    config, meta = default_config("go2", "trot")
+    genome = make_genome("go2", config, meta["body_profile"])
+    runs = {w: evaluate_genome(RolloutTask("go2", genome, 6.0, 0.5, FitnessWeights(gait=w)), genome.initial(), (3,))
+            for w in (0.0, 1.0)}
+    [(plain, plain_metrics)], [(scored, metrics)] = runs[0.0], runs[1.0]
+    assert "footfall_lag_error" not in plain_metrics  # not measured when it does not count
+    assert 0.0 < metrics["footfall_lag_error"] < 0.1  # the trot lands its diagonals together
+    assert scored == pytest.approx(plain - metrics["footfall_lag_error"])

@@ -75,6 +75,8 @@ def add_parser(sub) -> None:
     w.add_argument("--w-heading", type=float, default=1.0, help="per rad/s of heading change (default 1)")
     w.add_argument("--w-cot", type=float, default=0.0, help="per unit of CoT above --cot-target (default 0)")
     w.add_argument("--cot-target", type=float, default=0.0, help="CoT that is free (default 0)")
+    w.add_argument("--w-gait", type=float, default=0.0,
+                   help="per cycle of footfall lag error against the gait's offsets (default 0)")
     x = p.add_argument_group("parallel evaluation")
     x.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     x.add_argument("--backend", default="local", choices=BACKENDS, help="local (default) or ray")
@@ -96,7 +98,7 @@ def run(args) -> int:
     base_profile = profile_dict(make_body(args.robot, profile=meta.get("body_profile")).profile)
     genome = make_genome(args.robot, base_config, base_profile, profile_genes=not args.no_profile,
                          joint_scales=args.joint_scales, offsets=args.offsets)
-    weights = FitnessWeights(args.w_fall, args.w_drift, args.w_heading, args.w_cot, args.cot_target)
+    weights = FitnessWeights(args.w_fall, args.w_drift, args.w_heading, args.w_cot, args.cot_target, args.w_gait)
     settings = EvolutionSettings(args.robot, gait, args.seconds, args.seeds, args.popsize, args.sigma, args.seed,
                                  args.perturbation, weights, tuple(args.conditions), args.reflexes)
     budget = Budget(args.generations, args.minutes)

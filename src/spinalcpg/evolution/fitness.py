@@ -3,14 +3,17 @@
 The score of one rollout (higher is better, in m/s-like units)::
 
     score = v - w_fall * falls - w_drift * drift / T - w_heading * |heading| / T
-              - w_cot * max(0, CoT - cot_target)
+              - w_cot * max(0, CoT - cot_target) - w_gait * lag_error
 
 with ``v`` the mean forward speed (m/s; the rollout stops at the first fall,
 so a fall also costs the distance not walked), ``drift`` the lateral drift (m),
 ``heading`` the heading change (rad), ``T`` the duration (s) and ``CoT`` the
 mechanical cost of transport, capped at ``NO_MOVE_COT`` (which a robot that
 did not move gets), so that a robot that barely moves is not scored on the
-blow-up of energy / tiny distance. A genome's fitness is the mean score over its rollouts:
+blow-up of energy / tiny distance, and ``lag_error`` the largest distance (cycles,
+[0, 0.5]; 0.5 where the feet make no rhythm) of the footfall lags measured from the
+foot contacts from those of the config's phase offsets (:mod:`spinalcpg.sim.footfalls`):
+with ``w_gait`` > 0 the gait must make its own footfall pattern. A genome's fitness is the mean score over its rollouts:
 each seed starts from a randomly perturbed state (``perturbation``) under every one of the
 task's :class:`~spinalcpg.sim.conditions.Conditions` (flat ground and no reflexes by default;
 randomised terrain, kicks, friction, payload and reflexes for a robust gait), a random
@@ -35,6 +38,7 @@ from spinalcpg.evolution.genome import Genome
 from spinalcpg.scenes import Scene
 from spinalcpg.scenes.builder import body_on, scene_spec
 from spinalcpg.sim.conditions import Conditions, run_walk
+from spinalcpg.sim.footfalls import SETTLE_S, footfall_lags, lag_error, period_from_phases
 
 #: CoT charged to a rollout that did not move (no path to divide by), and the cap of every CoT.
 NO_MOVE_COT = 10.0
@@ -49,7 +53,7 @@ MODEL_CACHE_SIZE = 16
 PLAIN = (Conditions(reflexes="none"),)
 #: Metrics of RolloutResult averaged into a genome's record.
 METRIC_KEYS = ("mean_forward_speed_mps", "distance_m", "lateral_drift_m", "heading_change_deg",
-               "falls", "cost_of_transport", "energy_j")
+               "falls", "cost_of_transport", "energy_j", "footfall_lag_error")
 
 
 @dataclass(frozen=True)
@@ -63,6 +67,7 @@ class FitnessWeights:
         cot: per unit of CoT above ``cot_target`` (m/s). Default 0.0 (CoT ignored). Valid: >= 0.
         cot_target: CoT below which energy is free (-). Default 0.0 (a plain
             linear CoT term). Valid: >= 0.
+        gait: per cycle of footfall lag error (m/s per cycle). Default 0.0 (footfalls ignored). Valid: >= 0.
     """
 
     fall: float = 1.0
@@ -70,6 +75,7 @@ class FitnessWeights:
     heading: float = 1.0
     cot: float = 0.0
     cot_target: float = 0.0
+    gait: float = 0.0
 
     def __post_init__(self) -> None:
         for name, value in ((f.name, getattr(self, f.name)) for f in dataclasses.fields(self)):
@@ -85,7 +91,8 @@ class FitnessWeights:
                 - self.fall * metrics["falls"]
                 - self.drift * metrics["lateral_drift_m"] / duration
                 - self.heading * abs(math.radians(metrics["heading_change_deg"])) / duration
-                - self.cot * max(0.0, cot - self.cot_target))
+                - self.cot * max(0.0, cot - self.cot_target)
+                - self.gait * metrics.get("footfall_lag_error", 0.0))
 
 
 @dataclass(frozen=True)
@@ -127,10 +134,20 @@ def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) ->
     for body, (seed, conditions) in zip(bodies, runs, strict=True):
         cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
         result = run_walk(body, cpg, conditions, task.seconds, seed, perturbation=task.perturbation,
-                          stop_on_fall=True)
+                          stop_on_fall=True, record=task.weights.gait > 0.0)
         metrics = result.to_dict()
+        if result.trace is not None:
+            metrics["footfall_lag_error"] = _footfall_lag_error(result.trace, config.phase_offsets)
         out.append((task.weights.score(metrics), metrics))
     return out
+
+
+def _footfall_lag_error(trace, offsets) -> float:
+    """The trace's footfall lag error against ``offsets`` (cycles); 0.5 (the largest) where undefined."""
+    lags = footfall_lags(trace.time_s, trace.foot_contacts, period_from_phases(trace.time_s, trace.phases),
+                         settle_s=min(SETTLE_S, 0.25 * trace.time_s[-1]))
+    error = lag_error(lags, offsets)
+    return 0.5 if math.isnan(error) else error
 
 
 def mean_metrics(runs: list[dict | None]) -> dict | None:
@@ -139,7 +156,7 @@ def mean_metrics(runs: list[dict | None]) -> dict | None:
         return None
     out = {}
     for key in METRIC_KEYS:
-        values = [r[key] for r in runs]
+        values = [r.get(key) for r in runs]
         if key == "falls":
             out[key] = int(sum(values))
         elif any(v is None for v in values):
