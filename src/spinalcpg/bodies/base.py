@@ -59,11 +59,11 @@ class BodyState:
     Where it is (for tasks, metrics and the fall test, not for reflexes):
 
     Attributes:
-        position: trunk position ``(x, y, z)`` (m, world).
+        position: the trunk frame's origin ``(x, y, z)`` (m, world).
         yaw: heading about +z (rad, counter-clockwise positive, (-pi, pi]).
         height: trunk height above the ground beneath it (m; the terrain's, see
             :meth:`MujocoBody.set_ground`).
-        linear_velocity: trunk velocity ``(vx, vy, vz)`` in the world frame (m/s).
+        linear_velocity: that point's velocity ``(vx, vy, vz)`` in the world frame (m/s).
     """
 
     time: float
