@@ -6,7 +6,7 @@ import pytest
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.oscillators import phasors_from_phases
-from spinalcpg.cpg.patterns import warp_centred, warp_knots
+from spinalcpg.cpg.patterns import evaluate_series, warp_error, warp_series
 from spinalcpg.cpg.waveforms import joint_pattern, tendon_pattern
 
 PHASES = np.array([[0.3, 1.9, 3.5, 5.9]])
@@ -50,31 +50,48 @@ def test_stance_swing_powers_and_knee_multipliers():
     np.testing.assert_allclose(out[:, 2], np.where(s > 0, 2.0, 0.25) * 0.2 * s)
 
 
-def warped_phase_of_commands(duty, phases):
-    """psi as the CPG uses it, read back from its commands: hip = sin(psi), knee = sin(psi - pi/2)."""
-    c = SpinalCPGConfig(duty_factor=duty, hip_amplitude=1.0, knee_amplitude=1.0, knee_offset=-np.pi / 2)
+def warped_waves(duty, phases, lead=-np.pi / 2):
+    """The hip and knee waves as the CPG makes them (amplitudes 0.5, so no clipping; no rectified gains)."""
+    c = SpinalCPGConfig(duty_factor=duty, hip_amplitude=0.5, knee_amplitude=0.5, knee_offset=lead)
     z = phasors_from_phases(np.repeat(phases[:, None], 4, axis=1))
     out = joint_pattern(z, c, 1.0, 0.0, 3).reshape(len(phases), 4, 3)[:, 0]
-    return np.arctan2(out[:, 1], -out[:, 2])
+    return 2.0 * out[:, 1], 2.0 * out[:, 2]
+
+
+def by_hand(duty, phases, lead):
+    """The stance starts where sin(phase) is lowest (phase -pi/2) and lasts ``duty`` of the cycle,
+    the swing the rest, each warped linearly onto a half of the sine."""
+    u = np.mod(phases + np.pi / 2, 2 * np.pi)
+    psi = np.where(u < 2 * np.pi * duty, u / (2 * duty), np.pi + (u - 2 * np.pi * duty) / (2 * (1 - duty)))
+    return np.sin(psi - np.pi / 2 + lead)
 
 
 def test_duty_factor_warp():
+    """The warped waves are the piecewise-linear warp's, to the series' stated accuracy; the
+    hip retracts (its wave rises: the stance) for ``duty`` of the cycle."""
     phases = np.linspace(0, 2 * np.pi, 1000, endpoint=False)
     for sample in (slice(None, None, 125), slice(None)):  # 8 robots (dense), then 1000 (elementwise)
-        same = warped_phase_of_commands(0.5, phases[sample])
-        np.testing.assert_allclose(np.exp(1j * same), np.exp(1j * phases[sample]), atol=1e-12)
-        warped = warped_phase_of_commands(0.7, phases[sample])
-        # by hand: the stance starts where sin(phase) is lowest (phase -pi/2) and lasts 0.7 of the cycle
-        u = np.mod(phases[sample] + np.pi / 2, 2 * np.pi)
-        by_hand = np.where(u < 2 * np.pi * 0.7, u / 1.4, np.pi + (u - 2 * np.pi * 0.7) / 0.6) - np.pi / 2
-        np.testing.assert_allclose(np.exp(1j * warped), np.exp(1j * by_hand), atol=1e-12)
-    centred = np.linspace(-np.pi, np.pi, 1001)  # the knots small batches interpolate give the same warp
-    np.testing.assert_allclose(np.interp(centred, *warp_knots(0.7)), warp_centred(centred, 0.7), atol=1e-12)
-    stance = np.mean(np.cos(warped) > 0)  # hip rising: stance
-    assert stance == pytest.approx(0.7, abs=0.002)
-    # continuous: no step larger than the slowest warp's slope allows
-    steps = np.abs(np.diff(np.unwrap(warped)))
-    assert steps.max() < (2 * np.pi / 1000) / (2 * 0.3) + 1e-9
+        hip, knee = warped_waves(0.5, phases[sample])
+        np.testing.assert_allclose(hip, np.sin(phases[sample]), atol=1e-12)
+        np.testing.assert_allclose(knee, np.sin(phases[sample] - np.pi / 2), atol=1e-12)
+        for duty, tolerance in ((0.44, 0.02), (0.3, 0.07), (0.7, 0.07), (0.8, 0.19)):
+            for lead in (0.0, -np.pi / 2, -2.43):
+                _, wave = warped_waves(duty, phases[sample], lead)
+                error = np.abs(wave - by_hand(duty, phases[sample], lead)).max()
+                assert error < tolerance
+                assert error <= warp_error(duty, lead) + 1e-3  # (its samples differ from these)
+    for duty, tolerance in ((0.44, 0.015), (0.3, 0.035), (0.7, 0.035)):  # the series rounds the extremes
+        hip, _ = warped_waves(duty, phases)
+        rising = np.mod(np.argmax(hip) - np.argmin(hip), len(phases)) / len(phases)
+        assert rising == pytest.approx(duty, abs=tolerance)
+        assert rising != pytest.approx(0.5, abs=0.04)  # the warp is there
+
+
+def test_warped_waves_are_their_series():
+    phases = np.random.default_rng(3).uniform(0, 2 * np.pi, 50)
+    hip, knee = warped_waves(0.62, phases, lead=-2.0)
+    np.testing.assert_allclose(hip, evaluate_series(warp_series(0.62, 0.0), phases), atol=1e-12)
+    np.testing.assert_allclose(knee, evaluate_series(warp_series(0.62, -2.0), phases), atol=1e-12)
 
 
 def test_plus_steering_shortens_the_right_strides():

@@ -21,7 +21,17 @@ Extensions, each neutral at its default:
 
 * duty factor ``beta``: the phase is warped piecewise-linearly so that the
   hip-retraction half of the sine (``sin`` rising, the stance with the
-  package's signs) lasts ``beta`` of the period; 0.5 is the identity.
+  package's signs) lasts ``beta`` of the period; 0.5 is the identity. The
+  warped waves are evaluated algebraically, as their Fourier series to
+  :data:`WARP_HARMONICS` harmonics of the phase (:func:`warp_series`),
+  written as polynomials in the phasor ``(cos, sin)`` (``cos k phase`` and
+  ``sin k phase`` are Chebyshev polynomials of it; :func:`power_weights`): no
+  arctan2 and no sine per leg. The series is smooth where the exact warp has a kink (at the
+  stance-swing switch), and stays within 0.02 of the exact warped sine at the
+  evolved Go2 trot's duty factor 0.44, 0.07 at 0.3 and 0.7, 0.19 at the range's
+  ends, 0.2 and 0.8 (the largest over the leads; :func:`warp_error`). The
+  hip's rise (the stance) lasts the duty factor to within 0.015 of a cycle at
+  0.44 and 0.035 at 0.3 and 0.7 (the series rounds the extremes inward).
 * ``stance_power`` / ``swing_power`` scale the hip on the halves where
   ``sin(phase)`` is positive / negative (continuous: the sine is 0 where the
   gain switches); ``knee_swing_mult`` / ``knee_stance_mult`` do the same for
@@ -48,7 +58,7 @@ waveforms, kept in a *waveform table* of shape ``(channels, 4 legs, N robots)``
 channel     waveform (``psi``: the duty-factor-warped phase)
 =========== =====================================================================
 0, 1        ``cos(phase)``, ``sin(phase)``: the oscillator state itself
-2 .. 1+T    ``S_t = sin(psi + lead_t)``, terms t = hip (lead 0), knee, ankle
+2 .. 1+T    ``S_t = sin(psi + lead_t)``, terms t = hip (lead 0), knee, ankle (warped: its series)
 2+T         ``sqrt(1 - cos(phase)) = sqrt(2) sin(phase / 2)``, the abduction bump
 3+T .. 2+2T ``max(S_t, 0)``, which carries the sign-dependent gains
 =========== =====================================================================
@@ -57,8 +67,10 @@ channel     waveform (``psi``: the duty-factor-warped phase)
 [abd, hip, knee] legs and for tendons, 3 with the ankle.) Commands are ``table^T @ K`` with ``K`` derived once
 per config (:class:`CommandMap`). Without a duty-factor warp the ``S_t`` are
 linear in ``(cos, sin)``, so the oscillator step and their read-out can be one
-matrix product (:class:`WaveformMap`), and a step of any batch size is a
-handful of numpy calls on preallocated memory
+matrix product (:class:`WaveformMap`); with one, they are linear in the powers
+``[1, c, .., c^K, s, s c, .., s c^(K-1)]`` of the phasor ``(c, s)``, so a second
+product gives them. A step of any batch size is a handful of numpy calls on
+preallocated memory
 (:class:`spinalcpg.cpg.waveforms.WaveformTable`).
 """
 
@@ -67,6 +79,7 @@ from __future__ import annotations
 from functools import lru_cache
 
 import numpy as np
+from numpy.polynomial import chebyshev, polynomial
 
 from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE, N_LEGS, joint_names
 from spinalcpg.cpg.config import SpinalCPGConfig
@@ -122,10 +135,69 @@ def warp_centred(centred: np.ndarray, duty_factor: float, out: np.ndarray | None
     return psi
 
 
-def warp_knots(duty_factor: float) -> tuple[np.ndarray, np.ndarray]:
-    """``(x, psi)`` knots of :func:`warp_centred` on [-pi, pi]: it is ``np.interp(centred, x, psi)``."""
-    edge = np.pi * duty_factor
-    return np.array([-np.pi, -edge, edge, np.pi]), np.array([-np.pi, -_HALF_PI, _HALF_PI, np.pi])
+#: Harmonics of the phase in the series of a warped wave (:func:`warp_series`).
+WARP_HARMONICS = 4
+#: Samples per cycle from which a series is computed (exact to rounding for WARP_HARMONICS << this).
+_SERIES_SAMPLES = 4096
+
+
+def _exact_warped_wave(duty_factor: float, lead: float, phases: np.ndarray) -> np.ndarray:
+    """``sin(psi + lead)`` at ``phases`` (rad), ``psi`` = :func:`warp_centred` of the phase from the stance centre."""
+    centred = np.mod(phases - stance_centre(duty_factor) + np.pi, 2 * np.pi) - np.pi
+    return np.sin(warp_centred(centred, duty_factor) + lead)
+
+
+@lru_cache(maxsize=256)
+def warp_series(duty_factor: float, lead: float, harmonics: int = WARP_HARMONICS) -> np.ndarray:
+    """The Fourier series of a warped wave ``sin(psi + lead)`` in the phase, to ``harmonics`` harmonics.
+
+    Returns ``(2 harmonics + 1,)`` coefficients ``[a_0, a_1, b_1, ..., a_K, b_K]``: the wave is
+    ``a_0 + sum_k a_k cos(k phase) + b_k sin(k phase)`` (the least-squares trigonometric polynomial
+    of that degree). ``duty_factor`` in [0.2, 0.8], ``lead`` in rad.
+    """
+    phases = np.arange(_SERIES_SAMPLES) * (2 * np.pi / _SERIES_SAMPLES)
+    spectrum = np.fft.rfft(_exact_warped_wave(duty_factor, lead, phases)) / _SERIES_SAMPLES
+    out = np.empty(2 * harmonics + 1)
+    out[0] = spectrum[0].real
+    out[1::2] = 2.0 * spectrum[1: harmonics + 1].real
+    out[2::2] = -2.0 * spectrum[1: harmonics + 1].imag
+    return out
+
+
+def power_weights(coefficients: np.ndarray) -> np.ndarray:
+    """A :func:`warp_series` as weights of ``[1, c, .., c^K, s, s c, .., s c^(K-1)]`` (``(2 K + 1,)``).
+
+    With ``(c, s) = (cos, sin)(phase)``: ``cos(k phase) = T_k(c)`` and ``sin(k phase) = s U_(k-1)(c)``
+    (Chebyshev polynomials of the first and second kind), so the series is
+    ``sum_j p_j c^j + s sum_j q_j c^j``.
+    """
+    harmonics = (len(coefficients) - 1) // 2
+    p = chebyshev.cheb2poly(np.r_[coefficients[0], coefficients[1::2]])
+    q = np.zeros(harmonics)
+    u_prev, u = np.zeros(1), np.ones(1)  # U_(-1), U_0
+    for b in coefficients[2::2]:
+        q[: len(u)] += b * u
+        u_prev, u = u, polynomial.polysub(polynomial.polymulx(2 * u), np.r_[u_prev, 0.0][: len(u) + 1])
+    return np.r_[p, q]
+
+
+def evaluate_series(coefficients: np.ndarray, phases: np.ndarray) -> np.ndarray:
+    """A series of :func:`warp_series` at ``phases`` (rad), by the direct formula (a reference)."""
+    k = np.arange(1, (len(coefficients) - 1) // 2 + 1)
+    angles = np.multiply.outer(phases, k)
+    return coefficients[0] + np.cos(angles) @ coefficients[1::2] + np.sin(angles) @ coefficients[2::2]
+
+
+def series_bound(coefficients: np.ndarray) -> float:
+    """An upper bound of ``|series|`` over the cycle: ``|a_0| + sum_k sqrt(a_k^2 + b_k^2)`` (>= 1)."""
+    return float(abs(coefficients[0]) + np.hypot(coefficients[1::2], coefficients[2::2]).sum())
+
+
+def warp_error(duty_factor: float, lead: float, harmonics: int = WARP_HARMONICS) -> float:
+    """Largest ``|series - exact warped wave|`` over the cycle (-; about 0.018 at duty factor 0.44)."""
+    phases = np.arange(_SERIES_SAMPLES) * (2 * np.pi / _SERIES_SAMPLES)
+    series = evaluate_series(warp_series(duty_factor, lead, harmonics), phases)
+    return float(np.abs(series - _exact_warped_wave(duty_factor, lead, phases)).max())
 
 
 class WaveformMap:
@@ -134,14 +206,14 @@ class WaveformMap:
     Attributes:
         terms: T, the phase-shifted terms (hip, knee(, ankle)).
         leads: ``(T,)`` their phase leads over the hip (rad): 0, knee_offset(, ankle_offset).
-        duty_factor: the config's; ``warped`` is True unless it is 0.5; ``knots``:
-            :func:`warp_knots`.
-        rows: ``(Q - 2, 2)``: channels read out linearly from each leg's state, as
-            coefficients of (cos, sin). Unwarped: the ``S_t`` (Q = 2 + T); warped: cos
-            and sin of the phase from the stance centre (Q = 4).
-        readout: ``(Q x 4, 8)``: from ``[cos(phase) x 4, sin(phase) x 4]`` to the
-            state and the read-out channels (un-normalised when applied to an
-            un-normalised state).
+        duty_factor: the config's; ``warped`` is True unless it is 0.5.
+        rows: unwarped, ``(T, 2)``: each ``S_t`` as coefficients of the leg's (cos, sin); warped,
+            ``(0, 2)`` (none: the waves are not linear in the state).
+        weights: warped only, ``(T, 2 K + 1)``: each wave's :func:`power_weights` (K =
+            :data:`WARP_HARMONICS`); None unwarped.
+        bounds: ``(T,)`` upper bounds of ``|S_t|`` (1 unwarped; :func:`series_bound`).
+        readout: ``((2 + R) x 4, 8)``: from ``[cos(phase) x 4, sin(phase) x 4]`` to the
+            state and the ``R`` rows (un-normalised when applied to an un-normalised state).
     """
 
     def __init__(self, c: SpinalCPGConfig, terms: int) -> None:
@@ -149,13 +221,16 @@ class WaveformMap:
         self.leads = np.array([0.0, c.knee_offset, c.ankle_offset][:terms])
         self.duty_factor = c.duty_factor
         self.warped = c.duty_factor != 0.5
-        self.knots = warp_knots(c.duty_factor)
         eye = np.eye(N_LEGS)
         if self.warped:
-            cc, sc = np.cos(stance_centre(c.duty_factor)), np.sin(stance_centre(c.duty_factor))
-            self.rows = np.array([(cc, sc), (-sc, cc)])  # (coefficient of cos, of sin)
+            series = np.array([warp_series(c.duty_factor, float(lead)) for lead in self.leads])
+            self.rows = np.zeros((0, 2))
+            self.weights = np.array([power_weights(row) for row in series])
+            self.bounds = np.array([series_bound(row) for row in series])
         else:
             self.rows = np.array([(np.sin(lead), np.cos(lead)) for lead in self.leads])
+            self.weights = None
+            self.bounds = np.ones(terms)
         self.readout = np.block([[a * eye, b * eye] for a, b in [(1.0, 0.0), (0.0, 1.0), *self.rows]])
 
 
@@ -208,8 +283,9 @@ class CommandMap:
         #: the terms t whose rectified channel max(S_t, 0) this map reads
         self.rectified = [t for t in range(terms) if used_steered[3 + terms + t].any()]
         self._cast: dict[np.dtype, tuple[np.ndarray, np.ndarray]] = {}
-        self.bound_straight = _bound(self.straight, terms)
-        self.bound_steering = _bound(self.per_steering, terms)
+        wave_bounds = waveform_map(c, terms).bounds
+        self.bound_straight = _bound(self.straight, terms, wave_bounds)
+        self.bound_steering = _bound(self.per_steering, terms, wave_bounds)
 
     def matrix(self, amplitude: float, steering: float) -> np.ndarray:
         """``a (straight + s per_steering)`` for scalar amplitude and steering."""
@@ -249,16 +325,17 @@ def _channels_per_slot(used: np.ndarray) -> list[list[int]]:
     return [np.flatnonzero(used[:, :, j].any(axis=1)).tolist() for j in range(used.shape[-1])]
 
 
-def _bound(k: np.ndarray, terms: int) -> float:
+def _bound(k: np.ndarray, terms: int, wave_bounds: np.ndarray) -> float:
     """Largest ``|table^T @ k|`` over every possible table, per unit input (rigorous, tight).
 
-    A term's wave ``S`` in [-1, 1] and its rectified copy ``max(S, 0)`` contribute
-    ``k_w S + k_r max(S, 0)``, at most ``max(|k_w|, |k_w + k_r|)``; the bump at most
+    A term's wave ``S`` in ``[-m, m]`` (``m`` its entry of ``wave_bounds``: 1 for a sine, a
+    little more for a warped wave's series) and its rectified copy ``max(S, 0)`` contribute
+    ``k_w S + k_r max(S, 0)``, at most ``m max(|k_w|, |k_w + k_r|)``; the bump at most
     ``sqrt(2) |k_bump|``; the state channels have no weight.
     """
     rows = k.reshape(n_channels(terms), N_LEGS, -1)
     waves, bump, rect = rows[2: 2 + terms], rows[2 + terms], rows[3 + terms:]
-    per_term = np.maximum(np.abs(waves), np.abs(waves + rect)).sum(axis=0)
+    per_term = (np.maximum(np.abs(waves), np.abs(waves + rect)) * wave_bounds[:, None, None]).sum(axis=0)
     return float((per_term + _BUMP_MAX * np.abs(bump)).sum(axis=0).max())
 
 

@@ -8,7 +8,9 @@ elementwise pass runs over contiguous memory (channel list in
 
 1. ``readout = step_matrix @ state``: the oscillator step (and, for small
    batches, the linear read-out of the waves) as one matrix product;
-2. :meth:`WaveformTable.fill`: normalise each leg's phasor, derive the waves,
+2. :meth:`WaveformTable.fill`: normalise each leg's phasor, derive the waves
+   (with a duty-factor warp: their series in the phase's harmonics, as one
+   matrix product with the powers of the phasor; no arctan2, no sine),
    the abduction bump and the rectified waves, all in place;
 3. :func:`commands`: the commands, ``table^T @ K``.
 
@@ -31,12 +33,12 @@ from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.patterns import (
     COS,
     SIN,
+    WARP_HARMONICS,
     CommandMap,
     WaveformMap,
     command_map,
     n_channels,
     shifted_terms,
-    warp_centred,
     waveform_map,
 )
 
@@ -100,17 +102,22 @@ class WaveformTable:
             self._rectify = [(self._waves, v[3 + terms:])]  # all of them: one call
         else:
             self._rectify = [(v[2 + t], v[3 + terms + t]) for t in rectified]
-        self._leads = wmap.leads[:, None, None].astype(self.dtype)
+        n_rows = len(wmap.rows)
+        self._q_normalised, self._normalised = (q, v[: 2 + n_rows]) if not self.elementwise else (q, v[:2])
         if wmap.warped:
-            self._q_normalised, self._normalised = q[:2], v[:2]
-            # the phase from the stance centre: read out (small tables) or computed here
-            self._centred = (q[3], q[2]) if not self.elementwise else tuple(np.empty((2, N_LEGS, n), self.dtype))
-            targets = self._centred[::-1]  # (cos, sin) of the phase from the stance centre
-        else:
-            self._q_normalised, self._normalised = (q, v[: 2 + terms]) if not self.elementwise else (q, v[:2])
-            targets = self._waves
+            # the powers [1, c, .., c^K, s, s c, .., s c^(K-1)] of each leg's phasor (c, s)
+            k = WARP_HARMONICS
+            powers = self._powers = np.ones((2 * k + 1, N_LEGS, n), self.dtype)
+            self._weights = wmap.weights.astype(self.dtype)
+            self._doubling, done = [], 1  # c^(done + 1 .. 2 done) = c^(1 .. done) x c^done
+            while done < k:
+                more = min(done, k - done)
+                self._doubling.append((powers[1: 1 + more], powers[done], powers[done + 1: done + 1 + more]))
+                done += more
+            self._times_sin = (powers[:k], powers[k + 1:])
+            self._flat_powers, self._flat_waves = powers.reshape(2 * k + 1, -1), self._waves.reshape(terms, -1)
         # python floats: they keep a float32 table in float32 (numpy scalars would promote it)
-        self._rows = [(t, (float(a), float(b))) for t, (a, b) in zip(targets, wmap.rows, strict=True)]
+        self._rows = [(t, (float(a), float(b))) for t, (a, b) in zip(self._waves[:n_rows], wmap.rows, strict=True)]
 
     def __reduce__(self):
         """Copies and pickles rebuild the views into :attr:`values`; only the values travel."""
@@ -137,16 +144,19 @@ class WaveformTable:
                 if a != 0.0:
                     target += np.multiply(self._cos, a, out=self._scratch)
         if self.wmap.warped:
-            centred = np.arctan2(*self._centred, out=self._scratch)  # scale-free: no need to normalise
-            if self.elementwise:  # five passes of vectorised arithmetic
-                psi = warp_centred(centred, self.wmap.duty_factor, out=self._norm)
-            else:  # one call, where call overhead is what counts (np.interp searches per element)
-                psi = np.interp(centred, *self.wmap.knots)
-            np.sin(np.add(psi, self._leads, out=self._waves), out=self._waves)
+            self._warped_waves()
         # cos <= 1 exactly after the division (the norm is >= |cos| as rounded), so no NaN
         np.sqrt(np.subtract(1.0, self._cos, out=self._bump), out=self._bump)
         for wave, rect in self._rectify:
             np.maximum(wave, 0.0, out=rect)
+
+    def _warped_waves(self) -> None:
+        """The warped waves: :attr:`WaveformMap.weights` times the powers of the normalised phasor."""
+        np.copyto(self._powers[1], self._cos)
+        for low, top, out in self._doubling:  # (np.multiply.accumulate is slower)
+            np.multiply(low, top, out=out)
+        np.multiply(self._times_sin[0], self._sin, out=self._times_sin[1])
+        np.dot(self._weights, self._flat_powers, out=self._flat_waves)
 
     def set_phasors(self, z: np.ndarray) -> None:
         """Write ``(N, 4)`` unit phasors into the state channels."""
