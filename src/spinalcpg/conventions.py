@@ -32,8 +32,11 @@ Frames and signs
       up is +z.
     * Yaw is the heading angle about +z, counter-clockwise positive seen from
       above (right-handed), in radians, wrapped to (-pi, pi].
+    * Yaw rate (the IMU's, and every commanded ``yaw_rate_dps``) is **+
+      counter-clockwise** seen from above, i.e. + is a *left* turn (the sign of
+      the heading's change): :data:`YAW_RATE_SIGN`.
     * Steering is in [-1, 1]; **+ turns right**, i.e. clockwise seen from
-      above, i.e. a *negative* yaw rate.
+      above, i.e. a *negative* yaw rate (:data:`STEERING_YAW_SIGN`).
     * Phases are in radians, wrapped to [0, 2 pi). Gait offsets are fractions
       of a cycle in [0, 1).
 """
@@ -58,6 +61,12 @@ LEG_SIDE: np.ndarray = np.array([1.0, -1.0, 1.0, -1.0])
 LEG_FORE_AFT: np.ndarray = np.array([1.0, 1.0, -1.0, -1.0])
 
 TWO_PI: float = 2.0 * np.pi
+
+#: The sign of the yaw rate of a counter-clockwise (left, seen from above) turn: the one
+#: definition of the yaw-rate sign (IMU rates and ``yaw_rate_dps`` commands alike).
+YAW_RATE_SIGN: float = 1.0
+#: The sign of the yaw rate that a + steering makes: + steering turns right (clockwise), so -1.
+STEERING_YAW_SIGN: float = -YAW_RATE_SIGN
 
 
 def joint_names(joints_per_leg: int) -> tuple[str, ...]:

@@ -22,6 +22,7 @@ COMMANDS: dict[str, str] = {
     "learn": "learn",
     "gaits": "gaits",
     "robustness": "robustness",
+    "calibrate": "calibrate",
 }
 
 EXIT_USAGE = 2

@@ -52,14 +52,16 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
                              "(default: default)")
 
 
-def conditions_from(args: argparse.Namespace, steering: float = 0.0):
+def conditions_from(args: argparse.Namespace, steering: float = 0.0, speed_mps: float | None = None,
+                    yaw_rate_dps: float = 0.0):
     """The :class:`~spinalcpg.tasks.walk.Conditions` the options ask for (ValueError naming a bad one)."""
     from spinalcpg.tasks.walk import Conditions
 
     try:
         return Conditions(terrain=args.terrain, kick_mps=args.kick, friction=args.friction, payload_kg=args.payload,
                           start=args.start, feedback_delay_s=args.feedback_delay, reflexes=args.reflexes,
-                          steering=steering, hold_heading=args.hold_heading)
+                          steering=steering, hold_heading=args.hold_heading, speed_mps=speed_mps,
+                          yaw_rate_dps=yaw_rate_dps)
     except ValueError as exc:
         raise ValueError(f"bad condition option: {exc}") from None
 

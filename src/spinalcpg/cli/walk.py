@@ -3,7 +3,10 @@
 With no options the Go2 trots for 20 s on flat ground with the shipped
 configuration and the default reflexes. The condition options (``--terrain``,
 ``--kick``, ``--friction``, ``--payload``, ``--start``, ``--feedback-delay``,
-``--reflexes``) test it; each seed lays out a random terrain anew.
+``--reflexes``) test it; each seed lays out a random terrain anew. ``--speed V
+[--yaw-rate W]`` commands a forward speed (m/s) and a yaw rate (deg/s, + counter-
+clockwise), followed with the config's calibrated velocity map (``spinalcpg calibrate``);
+the summary then adds the steady speed and yaw rate reached (after ``--settle`` s).
 """
 
 from __future__ import annotations
@@ -11,6 +14,9 @@ from __future__ import annotations
 import argparse
 import contextlib
 
+import numpy as np
+
+from spinalcpg.brainstem.heading import steady_turn
 from spinalcpg.cli.common import (
     IMAGE_SUFFIXES,
     add_condition_options,
@@ -22,9 +28,13 @@ from spinalcpg.cli.common import (
     write_json,
 )
 from spinalcpg.params import check_number
+from spinalcpg.presets import velocity_map
 from spinalcpg.progress import progress_bar
 from spinalcpg.tasks.walk import run_walk, walker_for
 from spinalcpg.viz.video import VIDEO_SUFFIXES
+
+#: With --speed, the steady state is measured after this (s).
+TRACKING_SETTLE_S = 5.0
 
 
 def add_parser(sub) -> None:
@@ -33,6 +43,12 @@ def add_parser(sub) -> None:
     add_robot_options(p, seconds=20.0)
     add_condition_options(p)
     p.add_argument("--steering", type=float, default=0.0, help="-1..1, + turns right (default 0)")
+    p.add_argument("--speed", type=float, default=None, metavar="V",
+                   help="commanded forward speed (m/s, 0..10; the config's velocity map; excludes --steering)")
+    p.add_argument("--yaw-rate", type=float, default=0.0, metavar="W",
+                   help="with --speed: commanded yaw rate (deg/s, -360..360, + counter-clockwise = left; default 0)")
+    p.add_argument("--settle", type=float, default=TRACKING_SETTLE_S, metavar="S",
+                   help=f"with --speed: the steady state is measured after S s (default {TRACKING_SETTLE_S:g})")
     p.add_argument("--seeds", type=int, default=1,
                    help="run seeds seed .. seed+N-1 and report mean +- sd (default 1)")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="gait diagram and traces")
@@ -47,9 +63,13 @@ def run(args) -> int:
     if args.seeds < 1:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
     check_number("--steering", args.steering, -1.0, 1.0)
+    commanded = args.speed is not None
+    if commanded:
+        check_number("--settle", args.settle, 0.0, args.seconds - 1.0, unit="s")
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES, video=VIDEO_SUFFIXES)
-    conditions = conditions_from(args, args.steering)
+    conditions = conditions_from(args, args.steering, args.speed, args.yaw_rate)
     body, cpg, source = walker_for(args.robot, conditions, args.seed, args.gait, args.config, args.variant)
+    velocity = velocity_map(args.robot, args.gait, args.config, args.variant) if commanded else None
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
         from spinalcpg.viz.video import VideoRecorder, parse_resolution
@@ -69,9 +89,9 @@ def run(args) -> int:
             results.append(run_walk(
                 body, cpg, conditions, args.seconds, seed,
                 perturbation=args.perturbation,
-                record=args.plot is not None and first,
+                record=(args.plot is not None and first) or commanded,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
-                on_step=video if first else None,
+                on_step=video if first else None, velocity=velocity,
             ))
     gait = args.gait or "trot"
     title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "
@@ -79,6 +99,13 @@ def run(args) -> int:
              f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}\n"
              f"  conditions: {conditions.label}")
     print_summary(title, results)
+    tracked = None
+    if commanded:
+        tracked = np.array([steady_turn(r.trace, args.settle) for r in results])  # (yaw rate, speed) per seed
+        print(f"  {'steady speed, after ' + f'{args.settle:g} s':<30}{tracked[:, 1].mean():.3f} +- "
+              f"{tracked[:, 1].std():.3g} m/s (commanded {args.speed:g})")
+        print(f"  {'steady yaw rate':<30}{tracked[:, 0].mean():+.2f} +- {tracked[:, 0].std():.3g} deg/s "
+              f"(commanded {args.yaw_rate:+g}; + counter-clockwise)")
     if args.plot is not None:
         from spinalcpg.viz.plots import plot_rollout
 
@@ -90,6 +117,9 @@ def run(args) -> int:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
                           perturbation=args.perturbation, conditions=conditions.label,
                           reflexes=list(conditions.reflexes))
+        if tracked is not None:
+            doc.update(commanded_speed_mps=args.speed, commanded_yaw_rate_dps=args.yaw_rate,
+                       steady_speed_mps=float(tracked[:, 1].mean()), steady_yaw_rate_dps=float(tracked[:, 0].mean()))
         if len(results) > 1:
             doc["runs"] = [result_json(r) for r in results]
         write_json(args.json, doc)

@@ -38,6 +38,13 @@ its initial phases. A reset *with a seed* (or ``options={"reset_competence": Tru
 also starts a new actor life (competence 0, w 0.9); a reset without one keeps the
 competence earned so far, so w carries over episodes.
 
+A velocity command for the episode: ``options={"speed_mps": V, "yaw_rate_dps": W}``
+(m/s in [0, 10]; deg/s in [-360, 360], + counter-clockwise; W defaults to 0): the
+brainstem then drives the CPG through the config's calibrated velocity map
+(:class:`~spinalcpg.brainstem.velocity.VelocityController`) instead of holding the
+heading. A reset without ``speed_mps`` goes back to holding the heading. A bad value
+raises ValueError naming the field; a config without a velocity map refuses the option.
+
 ## Episode End
 Terminated when the robot falls (:func:`spinalcpg.bodies.falls.is_fallen`:
 trunk below 0.45 x standing height or up_z < 0.3); the fall also costs
@@ -73,11 +80,14 @@ import numpy as np
 from gymnasium import spaces
 
 from spinalcpg.actors.base import ActorObservation, forward_speed, observation_size
+from spinalcpg.bodies.base import BodyState
 from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.brainstem.heading import HeadingController
+from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
+from spinalcpg.cpg.drive import Drive
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, ActorGate, check_command
 from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
-from spinalcpg.presets import build
+from spinalcpg.presets import build, velocity_map
 from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.loop import ControlLoop, Stage, standard_stages
 
@@ -95,6 +105,22 @@ def _non_negative(name: str, value) -> float:
     return float(value)
 
 
+class _Brainstem:
+    """The environment's descending drive: the heading held, or an episode's velocity command."""
+
+    def __init__(self) -> None:
+        self.heading = HeadingController()
+        self.velocity: VelocityController | None = None
+
+    def reset(self) -> None:
+        self.heading.reset()
+        if self.velocity is not None:
+            self.velocity.reset()
+
+    def __call__(self, state: BodyState) -> Drive:
+        return (self.velocity or self.heading)(state)
+
+
 class SpinalCPGEnv(gym.Env):
     """See the module docstring (Gymnasium v5 style)."""
 
@@ -104,6 +130,7 @@ class SpinalCPGEnv(gym.Env):
                  upright_weight: float = UPRIGHT_WEIGHT, fall_penalty: float = FALL_PENALTY,
                  gait: str | None = None, config_path: str | None = None, reflexes: Sequence[Stage] = ()):
         self.body, self.cpg, _ = build(robot, gait, config_path)
+        self._config_options = (robot, gait, config_path)
         if not (isinstance(perturbation, (int, float)) and 0.0 <= perturbation <= 1.0):
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
         self.perturbation = float(perturbation)
@@ -114,7 +141,8 @@ class SpinalCPGEnv(gym.Env):
         self.gate = ActorGate(CompetenceEstimator(target_speed_mps, self.body.control_dt))
         self.target_speed_mps = self.gate.estimator.target_speed_mps
         self._action_gate = ActionGate(self.gate)
-        stages = standard_stages(self.body, self.cpg, HeadingController(), reflexes)
+        self._brainstem = _Brainstem()
+        stages = standard_stages(self.body, self.cpg, self._brainstem, reflexes)
         self.loop = ControlLoop(self.body, [*stages, self._action_gate])
         n = self.body.n_commands
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
@@ -128,12 +156,25 @@ class SpinalCPGEnv(gym.Env):
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
-        if seed is not None or (options or {}).get("reset_competence", False):
+        options = options or {}
+        self._brainstem.velocity = self._velocity_command(options)
+        if seed is not None or options.get("reset_competence", False):
             self.gate.reset()
         state = self.loop.reset(self.np_random, self.perturbation)
         self._start_yaw = state.yaw
         obs = self._observe()
         return obs, self._info(forward_speed(state, self._start_yaw), self.loop.signals.cpg_command)
+
+    def _velocity_command(self, options: dict) -> VelocityController | None:
+        """The episode's :class:`VelocityController` from reset ``options``, or None (hold the heading)."""
+        if "speed_mps" not in options:
+            if "yaw_rate_dps" in options:
+                raise ValueError(f"yaw_rate_dps ({options['yaw_rate_dps']!r}) needs a speed_mps option")
+            return None
+        speed, yaw_rate = check_velocity_command(options["speed_mps"], options.get("yaw_rate_dps", 0.0))
+        if not hasattr(self, "_velocity_map"):
+            self._velocity_map = velocity_map(*self._config_options)
+        return VelocityController(self._velocity_map, speed, yaw_rate)
 
     def step(self, action):
         self._action_gate.action = check_command(action, self.body.n_commands, "action")

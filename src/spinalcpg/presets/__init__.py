@@ -8,6 +8,10 @@ Each shipped config was tuned or evolved together with a body profile (PD
 gains, joint scales), stored in its metadata as ``body_profile``: a config
 belongs with its profile, so build the pair with :func:`make_walker` (or pass
 ``profile=metadata["body_profile"]`` to :func:`spinalcpg.bodies.make_body`).
+
+A config calibrated for velocity commands carries its map in ``metadata.velocity_map``
+(:mod:`spinalcpg.brainstem.velocity_map`; written by ``spinalcpg calibrate``):
+:func:`velocity_map` reads it.
 """
 
 from __future__ import annotations
@@ -17,6 +21,7 @@ from importlib import resources
 from pathlib import Path
 
 from spinalcpg.bodies import ROBOTS, MujocoBody, make_body, make_profile
+from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config
@@ -112,6 +117,25 @@ def resolve_config(robot: str, gait: str | None, config_path: str | None,
     if "derived_from" in meta:
         source = f"shipped {meta['derived_from']} with {gait} offsets"
     return config, meta, source
+
+
+def velocity_map(robot: str, gait: str | None = None, config_path: str | None = None,
+                 variant: str | None = None) -> VelocityMap:
+    """The calibrated :class:`~spinalcpg.brainstem.velocity_map.VelocityMap` of the config the options name.
+
+    Raises:
+        ValueError: if that config has none (a config with another gait's offsets has none
+            either: the map was measured on the gait it was calibrated with), or it is malformed
+            (naming the file and the field).
+    """
+    config, meta, source = resolve_config(robot, gait, config_path, variant)
+    if "velocity_map" not in meta or "derived_from" in meta or (config_path is not None and gait is not None):
+        raise ValueError(f"the config ({source}) has no velocity map (metadata.velocity_map): "
+                         f"make one with spinalcpg calibrate")
+    try:
+        return VelocityMap.from_dict(meta["velocity_map"], "metadata.velocity_map")
+    except ValueError as exc:
+        raise ValueError(f"{source}: {exc}") from None
 
 
 def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:

@@ -4,7 +4,9 @@
 :func:`run_walk` runs one seed of it: the scene is built for the seed (a
 random terrain is laid out by the same seed as the start perturbation), the
 reflexes for the body and its CPG, and the rollout runs with the kicks as
-disturbances. ``spinalcpg walk`` and ``spinalcpg robustness`` both go through it.
+disturbances. A velocity command (``speed_mps``, ``yaw_rate_dps``) is followed with the
+config's calibrated velocity map (:func:`spinalcpg.presets.velocity_map`). ``spinalcpg walk``
+and ``spinalcpg robustness`` both go through it.
 """
 
 from __future__ import annotations
@@ -13,6 +15,8 @@ from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
 from spinalcpg.brainstem.heading import HeadingController
+from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
+from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
@@ -40,6 +44,11 @@ class Conditions:
         steering: held steering, [-1, 1], + turns right; default 0.
         hold_heading: the brainstem holds the start heading (from the IMU's yaw) by steering
             (:class:`~spinalcpg.brainstem.heading.HeadingController`); excludes ``steering``.
+        speed_mps: a commanded forward speed (m/s, [0, 10]), or None for the config's own
+            drive: the brainstem follows it with the config's velocity map
+            (:class:`~spinalcpg.brainstem.velocity.VelocityController`); excludes ``steering``
+            and ``hold_heading``.
+        yaw_rate_dps: with ``speed_mps``, a commanded yaw rate (deg/s, [-360, 360], + counter-clockwise).
     """
 
     terrain: str = "flat"
@@ -51,6 +60,8 @@ class Conditions:
     reflexes: str | tuple[str, ...] = "default"
     steering: float = 0.0
     hold_heading: bool = False
+    speed_mps: float | None = None
+    yaw_rate_dps: float = 0.0
 
     def __post_init__(self) -> None:
         parse_terrain(self.terrain)
@@ -64,6 +75,13 @@ class Conditions:
             raise ValueError(f"hold_heading must be True or False, got {self.hold_heading!r}")
         if self.hold_heading and self.steering:
             raise ValueError(f"hold_heading and steering ({self.steering!r}) exclude each other")
+        if self.speed_mps is None:
+            if self.yaw_rate_dps != 0.0:
+                raise ValueError(f"yaw_rate_dps ({self.yaw_rate_dps!r}) needs a speed_mps")
+        else:
+            check_velocity_command(self.speed_mps, self.yaw_rate_dps)
+            if self.hold_heading or self.steering:
+                raise ValueError(f"speed_mps ({self.speed_mps!r}) excludes steering and hold_heading")
         self.scene(0)  # checks friction and payload
 
     def scene(self, seed: int) -> Scene:
@@ -89,6 +107,8 @@ class Conditions:
             parts.append(f"steering {self.steering:+g}")
         if self.hold_heading:
             parts.append("heading held")
+        if self.speed_mps is not None:
+            parts.append(f"command {self.speed_mps:g} m/s, {self.yaw_rate_dps:+g} deg/s")
         parts.append("reflexes " + ("+".join(self.reflexes) or "none"))
         return ", ".join(parts)
 
@@ -100,13 +120,20 @@ def walker_for(robot: str, conditions: Conditions, seed: int, gait: str | None =
 
 
 def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
-             perturbation: float = 0.5, **rollout_kwargs) -> RolloutResult:
+             perturbation: float = 0.5, velocity: VelocityMap | None = None, **rollout_kwargs) -> RolloutResult:
     """One rollout of ``body`` and ``cpg`` (from :func:`walker_for`) under ``conditions``.
 
-    ``rollout_kwargs`` go to :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
+    ``velocity``: the config's velocity map (:func:`spinalcpg.presets.velocity_map`), needed when the
+    conditions command a speed. ``rollout_kwargs`` go to
+    :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
-    drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
+    if conditions.speed_mps is not None:
+        if velocity is None:
+            raise ValueError("velocity: a speed command needs the config's velocity map (presets.velocity_map)")
+        drive = VelocityController(velocity, conditions.speed_mps, conditions.yaw_rate_dps)
+    else:
+        drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
     return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
                        descending=drive,
                        reflexes=make_reflexes(conditions.reflexes, body, cpg), disturbances=disturbances,
