@@ -1,8 +1,10 @@
 """Time of one CPG step: one robot (``SpinalCPG.compute``) and 4096 robots (``BatchedSpinalCPG``).
 
-Targets (issue 2): 15 us per call for one robot, 150 us per step for 4096 robots.
-Rows: the spec's default config and the shipped Go2 trots (the evolved one warps
-the phase for its 0.44 duty factor, which costs an arctan2 and a sine per leg).
+Targets (issues 2 and 13): 15 us per call for one robot, 150 us per step for 4096 robots
+(in float32), evolved configs included. Rows: the spec's default config and the shipped
+Go2 trots (the evolved one warps the phase for its 0.44 duty factor: its waves are their
+4-harmonic series, one matrix product with the powers of the phasor; the largest
+difference from the exact warped sine is printed).
 Each CPG is stepped past its amplitude maturation first (steady state), then
 timed as the best of ``--repeats`` runs; batches run in float64 and float32.
 
@@ -19,6 +21,7 @@ import numpy as np
 
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.network import BatchedSpinalCPG, SpinalCPG
+from spinalcpg.cpg.patterns import warp_error
 from spinalcpg.presets import default_config
 
 DT = 0.01
@@ -66,6 +69,9 @@ def main() -> None:
         widths = (10, 11, 10, 11, 11, 17)
         print(f"{name:<34s}" + "".join(f"{c:>{w}.1f}" for c, w in zip(cells, widths, strict=True)))
     print("targets: 15 us for 1 robot, 150 us for 4096 robots")
+    evolved = configs["go2 trot, evolved (duty 0.44)"]
+    errors = [warp_error(evolved.duty_factor, lead) for lead in (0.0, evolved.knee_offset)]
+    print(f"evolved trot's warped waves (hip, knee): within {errors[0]:.4f}, {errors[1]:.4f} of the exact warp")
 
 
 if __name__ == "__main__":

@@ -64,10 +64,10 @@ def run(args) -> int:
         raise ValueError(f"--seeds must be >= 1, got {args.seeds}")
     check_number("--steering", args.steering, -1.0, 1.0)
     commanded = args.speed is not None
+    conditions = conditions_from(args, args.steering, args.speed, args.yaw_rate)
     if commanded:
         check_number("--settle", args.settle, 0.0, args.seconds - 1.0, unit="s")
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES, video=VIDEO_SUFFIXES)
-    conditions = conditions_from(args, args.steering, args.speed, args.yaw_rate)
     body, cpg, source = walker_for(args.robot, conditions, args.seed, args.gait, args.config, args.variant)
     velocity = velocity_map(args.robot, args.gait, args.config, args.variant) if commanded else None
     video = None
