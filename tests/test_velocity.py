@@ -209,3 +209,12 @@ def test_walk_cli_and_env_take_a_velocity_command(go2_walker, tmp_path):
         _, _, terminated, _, info = env.step(zero)
         assert not terminated
     env.close()
+
+
+def test_calibrate_cli_refuses_without_a_destination_and_a_derived_gait(tmp_path):
+    from spinalcpg.cli import main
+
+    assert main(["calibrate", "--robot", "ant"]) == 2  # neither --out nor --in-place
+    assert main(["calibrate", "--robot", "ant", "--out", str(tmp_path / "a.json"), "--in-place"]) == 2
+    assert main(["calibrate", "--robot", "ant", "--gait", "pace", "--out", str(tmp_path / "a.json")]) == 2
+    assert not (tmp_path / "a.json").exists()
