@@ -6,7 +6,7 @@ import pytest
 
 pytest.importorskip("mujoco_menagerie")
 
-from spinalcpg.cli import main  # noqa: E402
+from spinalcpg.cli import COMMANDS, main  # noqa: E402
 
 WALK_KEYS = {
     "mean_forward_speed_mps", "distance_m", "falls", "lateral_drift_m", "heading_change_deg",
@@ -59,3 +59,11 @@ def test_protocol_runs_and_prints_the_reference(capsys):
     assert main(["protocol", "--seconds", "1", "--seeds", "2"]) == 0
     out = capsys.readouterr().out
     assert "40.73" in out and "45.15" in out
+
+
+@pytest.mark.parametrize("command", sorted(COMMANDS))
+def test_every_command_prints_its_help(command, capsys):
+    with pytest.raises(SystemExit) as exit_info:
+        main([command, "--help"])
+    assert exit_info.value.code == 0
+    assert command in capsys.readouterr().out

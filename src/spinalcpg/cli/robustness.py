@@ -37,7 +37,7 @@ def add_parser(sub) -> None:
     p.add_argument("--seconds", type=float, default=20.0, help="length of each run (s, default 20)")
     p.add_argument("--ablation", action="store_true", help="also each reflex alone, and all but each one")
     p.add_argument("--only", default=None, metavar="LIST",
-                   help=f"comma-separated conditions (default all): {'; '.join(CONDITION_NAMES)}")
+                   help="comma-separated conditions (default all): " + "; ".join(CONDITION_NAMES).replace("%", "%%"))
     p.add_argument("--workers", type=int, default=None, help="local processes (default: all cores)")
     p.add_argument("--backend", default="local", choices=BACKENDS, help="local (default) or ray")
     p.add_argument("--address", default=None, help="Ray cluster address (default: start a local Ray)")
