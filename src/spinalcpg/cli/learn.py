@@ -1,10 +1,12 @@
 """``spinalcpg learn``: an actor learns online behind the competence gate.
 
 The spiking actor (default; or a zero, random or CPG-copy actor for
-comparison) proposes commands, the gate blends them with the CPG's, and the
-actor's own competence sets the CPG weight w. Prints competence, w, agreement
-and speed every N/10 steps, then the final figures over the last 50k steps
-(or the last third of shorter runs).
+comparison, or ``gait:FILE``, a second CPG running another config) proposes
+commands, the gate blends them with the CPG's, and the actor's own competence
+sets the CPG weight w. ``--gate probe`` (default) earns competence by walking in
+guarded probes of control; ``--gate agreement`` by predicting the command sent.
+Prints competence, w, agreement, speed, probes and guard trips every N/10 steps,
+then the final figures over the last 50k steps (or the last third of shorter runs).
 """
 
 from __future__ import annotations
@@ -15,14 +17,18 @@ from tqdm import tqdm
 
 from spinalcpg.bodies import ROBOTS
 from spinalcpg.cli.common import IMAGE_SUFFIXES, check_outputs, maneuvering_variant_for, write_json
-from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
+from spinalcpg.learning.run import ACTORS, GAIT_PREFIX, GATES, ROW_HEADER, format_row, plot_learning_curve, run_learning
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("learn", help="an actor (spiking by default) learns online behind the competence gate",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--robot", default="go2", help=f"one of {', '.join(ROBOTS)} (default go2)")
-    p.add_argument("--actor", default="snn", choices=ACTORS, help="the actor (default snn)")
+    p.add_argument("--actor", default="snn", metavar="ACTOR",
+                   help=f"the actor: one of {', '.join(ACTORS)}, or {GAIT_PREFIX}FILE (a CPG running the config "
+                        "FILE) (default snn)")
+    p.add_argument("--gate", default="probe", choices=GATES,
+                   help="the competence rule: guarded probes, or agreement with the command sent (default probe)")
     p.add_argument("--steps", type=int, default=150_000, help="control steps (default 150000)")
     p.add_argument("--seed", type=int, default=0, help="seed of rollouts and actor (default 0)")
     p.add_argument("--perturbation", type=float, default=0.5, help="start perturbation 0..1 (default 0.5)")
@@ -41,9 +47,12 @@ def run(args) -> int:
     variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
-    print(f"spinalcpg learn: {args.robot}, {args.actor} actor, {args.steps} control steps, seed {args.seed}")
+    if args.actor not in ACTORS and not (args.actor.startswith(GAIT_PREFIX) and len(args.actor) > len(GAIT_PREFIX)):
+        raise ValueError(f"--actor must be one of {', '.join(ACTORS)} or {GAIT_PREFIX}FILE, got {args.actor!r}")
+    print(f"spinalcpg learn: {args.robot}, {args.actor} actor, {args.gate} gate, {args.steps} control steps, "
+          f"seed {args.seed}")
     print(ROW_HEADER)
-    result = run_learning(args.robot, args.actor, args.steps, args.seed, perturbation=args.perturbation,
+    result = run_learning(args.robot, args.actor, args.steps, args.seed, gate=args.gate, perturbation=args.perturbation,
                           gait=args.gait, config_path=args.config, variant=variant,
                           on_row=lambda row: tqdm.write(format_row(row)))
     print_final(result)
@@ -69,4 +78,10 @@ def print_final(result) -> None:
     print(f"  forward speed              {result.final_speed_mps:.3f} m/s = {100 * result.final_speed_fraction:.1f} % "
           f"of CPG only ({result.cpg_speed_mps:.3f} m/s)")
     print(f"  falls                      {result.final_falls} (whole run {result.falls})")
+    if result.gate == "probe":
+        print(f"  probes                     {result.probes}, {result.failed_probes} ended by the guard; "
+              f"{result.trips} guard trips in all; falls in a probe or its recovery {result.probe_falls}")
+    first = result.first_step_at_or_below(0.45)
+    print(f"  w <= 0.45 first at step    {first if first is not None else 'never'}; lowest w "
+          f"{min((h.cpg_weight for h in result.history), default=float('nan')):.3f}")
     print(f"  wall time                  {result.wall_s:.0f} s")

@@ -7,9 +7,13 @@ CPG's layout; inside the environment the CPG steps, the heading is held by the
 brainstem (:class:`~spinalcpg.brainstem.heading.HeadingController` steers the
 CPG), and the competence gate blends ``motor = CPG x w + action x (1 - w)``.
 The CPG weight ``w`` starts at 0.9 and falls (rate-limited) as the *actor's*
-competence rises (:mod:`spinalcpg.gating.competence`): an agent that does
-nothing or acts at random keeps w at 0.9; one whose commands would walk on
-their own is handed up to 60 % of the control.
+competence rises: an agent that does nothing or acts at random keeps w at 0.9;
+one whose commands walk on their own is handed up to 60 % of the control. With
+``gate="probe"`` (default, :mod:`spinalcpg.gating.probe`) competence is earned
+in guarded probes, a few seconds in which the gate lowers the CPG's weight
+below w and a guard hands control back to the CPG the step the trunk tilts,
+sinks, spins or slows; with ``gate="agreement"`` (:mod:`spinalcpg.gating.competence`)
+by the action's agreement with the command sent.
 
 ## Action Space
 ``Box(-1, 1, (12,), float32)``: per leg (FL, FR, RL, RR) ``[abd, hip, knee]``
@@ -56,11 +60,18 @@ steps, 10 s at every robot's default 100 Hz control).
   default the shipped trot.
 * ``reflexes``: extra stages of the control loop (:mod:`spinalcpg.reflexes`),
   placed around the CPG as in rollouts; default none.
+* ``gate``: the competence rule, ``"probe"`` (default) or ``"agreement"``.
 
 ## Info
-``competence``, ``cpg_weight``, ``forward_speed_mps``, ``falls`` (this actor
+``competence``, ``cpg_weight`` (the gate's w), ``blend_weight`` (the CPG's weight in the
+step's blend: w, lower in a probe, 1 after a guard trip), ``gate`` (the rule's name),
+``probe`` (None for the agreement rule; else a dict: ``phase`` (``wait``, ``in``, ``hold``,
+``out``, ``recover``), ``weight`` (the probe's CPG weight, None outside a probe), ``probes``,
+``failed``, ``trips``, ``last_trip`` (``tilt``, ``sink``, ``spin``, ``slow`` or None),
+``last_score``, ``probe_falls``), ``forward_speed_mps``, ``falls`` (this actor
 life), ``motor_command`` (the blended command sent to the body), ``cpg_command`` (the CPG's
-command of the next step, which the observation holds too).
+command of the next step, which the observation holds too). The observation's CPG weight
+is ``blend_weight``.
 """
 
 from __future__ import annotations
@@ -77,6 +88,7 @@ from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, ActorGate, check_command
 from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
+from spinalcpg.gating.probe import ProbeGate
 from spinalcpg.presets import build
 from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.loop import ControlLoop, Stage, standard_stages
@@ -102,17 +114,22 @@ class SpinalCPGEnv(gym.Env):
 
     def __init__(self, robot: str = "go2", target_speed_mps: float | None = None, perturbation: float = 0.5,
                  upright_weight: float = UPRIGHT_WEIGHT, fall_penalty: float = FALL_PENALTY,
-                 gait: str | None = None, config_path: str | None = None, reflexes: Sequence[Stage] = ()):
+                 gait: str | None = None, config_path: str | None = None, reflexes: Sequence[Stage] = (),
+                 gate: str = "probe"):
         self.body, self.cpg, _ = build(robot, gait, config_path)
         if not (isinstance(perturbation, (int, float)) and 0.0 <= perturbation <= 1.0):
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
         self.perturbation = float(perturbation)
         self.upright_weight = _non_negative("upright_weight", upright_weight)
         self.fall_penalty = _non_negative("fall_penalty", fall_penalty)
+        if gate not in ("probe", "agreement"):
+            raise ValueError(f"gate must be 'probe' or 'agreement', got {gate!r}")
         if target_speed_mps is None:
             target_speed_mps = TARGET_SPEED_FRACTION * cpg_only_speed(self.body, self.cpg, 0, self.perturbation)
-        self.gate = ActorGate(CompetenceEstimator(target_speed_mps, self.body.control_dt))
-        self.target_speed_mps = self.gate.estimator.target_speed_mps
+        estimator = CompetenceEstimator(target_speed_mps, self.body.control_dt)  # checks target_speed_mps
+        self.gate = (ProbeGate(target_speed_mps / TARGET_SPEED_FRACTION, self.body.control_dt,
+                               self.body.standing_height) if gate == "probe" else ActorGate(estimator))
+        self.target_speed_mps = self.gate.target_speed_mps
         self._action_gate = ActionGate(self.gate)
         stages = standard_stages(self.body, self.cpg, HeadingController(), reflexes)
         self.loop = ControlLoop(self.body, [*stages, self._action_gate])
@@ -123,7 +140,7 @@ class SpinalCPGEnv(gym.Env):
     def _observe(self) -> np.ndarray:
         """Plan the next step (brainstem, CPG, reflexes) and return what the agent sees of it."""
         signals = self.loop.plan()
-        return ActorObservation(signals.state, self.cpg.phases, signals.cpg_command, self.gate.cpg_weight,
+        return ActorObservation(signals.state, self.cpg.phases, signals.cpg_command, self.gate.blend_weight,
                                 self.body.standing_height, self._start_yaw).vector()
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
@@ -149,6 +166,5 @@ class SpinalCPGEnv(gym.Env):
         return obs, float(reward), bool(fallen), False, self._info(speed, motor)
 
     def _info(self, speed: float, motor: np.ndarray) -> dict:
-        return {"competence": self.gate.competence, "cpg_weight": self.gate.cpg_weight,
-                "forward_speed_mps": speed, "falls": self.gate.falls, "motor_command": np.asarray(motor),
-                "cpg_command": self.loop.signals.cpg_command.copy()}
+        return {**self.gate.info(), "forward_speed_mps": speed, "falls": self.gate.falls,
+                "motor_command": np.asarray(motor), "cpg_command": self.loop.signals.cpg_command.copy()}

@@ -1,7 +1,12 @@
 """An actor behind the competence gate: the acting stage of the control loop.
 
-:class:`ActorGate` holds the actor's competence and the CPG weight and blends
-one actor command with the CPG's; the Gymnasium environments use it directly.
+:class:`ActorGate` holds the actor's competence by the agreement rule
+(:mod:`spinalcpg.gating.competence`) and the CPG weight, and blends one actor
+command with the CPG's; :class:`~spinalcpg.gating.probe.ProbeGate` does the same
+with competence earned in guarded probes. Both have ``step``, ``restart`` (the body
+was reset), ``fall``, ``reset`` (a new actor's life), ``info``, ``cpg_weight`` (the
+gate's w), ``blend_weight`` (the CPG's weight in this step's blend) and ``history``;
+the Gymnasium environments use them directly.
 :class:`GatedMotor` adds the actor itself: ``motor(state, cpg_command) ->
 command`` for :func:`spinalcpg.sim.rollout.run_rollout`, with a
 ``cpg_weight`` attribute the rollout records.
@@ -39,7 +44,13 @@ def check_command(command, n: int, name: str = "actor command") -> np.ndarray:
 
 @dataclass(frozen=True)
 class WindowRecord:
-    """One evidence window of a learning run (see :mod:`spinalcpg.gating.competence`)."""
+    """One 1 s window of a learning run (see :mod:`spinalcpg.gating.competence`).
+
+    ``cpg_weight`` is the gate's w at the window's end, ``blend_min`` the lowest CPG weight
+    blended in the window (below w in a probe); ``evidence`` the agreement rule's window
+    evidence, or the last probe's score; ``falls``, ``probes`` and ``trips`` count from the
+    actor's life's start (the agreement rule makes no probes).
+    """
 
     step: int
     time_s: float
@@ -49,10 +60,13 @@ class WindowRecord:
     speed_mps: float
     evidence: float
     falls: int
+    blend_min: float
+    probes: int = 0
+    trips: int = 0
 
 
 class ActorGate:
-    """Competence, the rate-limited CPG weight, and the blend, for one actor.
+    """Competence by the agreement rule, the rate-limited CPG weight, and the blend, for one actor.
 
     Args:
         estimator: the competence estimator (its control_dt is the step's dt).
@@ -71,8 +85,25 @@ class ActorGate:
         return self.gate.weight
 
     @property
+    def blend_weight(self) -> float:
+        """The CPG's weight in the blend: always w (this rule makes no probes)."""
+        return self.gate.weight
+
+    @property
     def competence(self) -> float:
         return self.estimator.competence
+
+    @property
+    def target_speed_mps(self) -> float:
+        return self.estimator.target_speed_mps
+
+    def restart(self) -> None:
+        """The body was reset: nothing to do (competence and w carry over)."""
+
+    def info(self) -> dict:
+        """The gate's state, for the Gymnasium environments' ``info``."""
+        return {"gate": "agreement", "competence": self.competence, "cpg_weight": self.cpg_weight,
+                "blend_weight": self.blend_weight, "probe": None}
 
     def reset(self) -> None:
         """A new actor's life: competence 0, the gate's starting weight, no history."""
@@ -105,7 +136,8 @@ class ActorGate:
         if est.windows != windows:
             agreement, _, _, evidence, mean_speed = est.last_window
             self.history.append(WindowRecord(self.steps, self.steps * est.control_dt, est.competence,
-                                             self.gate.weight, agreement, mean_speed, evidence, self.falls))
+                                             self.gate.weight, agreement, mean_speed, evidence, self.falls,
+                                             self.gate.weight))
         return motor
 
 
@@ -121,22 +153,24 @@ class GatedMotor:
         actor: the actor.
         cpg: the CPG the rollout steps (its phases are read).
         body: the body (standing height, control period).
-        gate: the actor's competence and gate.
+        gate: the actor's competence and gate (an :class:`ActorGate` or a
+            :class:`~spinalcpg.gating.probe.ProbeGate`).
         learn: whether to call ``actor.learn`` (default True).
     """
 
-    def __init__(self, actor: Actor, cpg: SpinalCPG, body: MujocoBody, gate: ActorGate, learn: bool = True):
+    def __init__(self, actor: Actor, cpg: SpinalCPG, body: MujocoBody, gate, learn: bool = True):
         if actor.n_commands != body.n_commands:
             raise ValueError(f"actor makes {actor.n_commands} commands but {body.name} takes {body.n_commands}")
         self.actor, self.cpg, self.gate = actor, cpg, gate
         self.standing_height = body.standing_height
         self.learn = learn and actor.learns
-        self.target_speed = gate.estimator.target_speed_mps
+        self.target_speed = gate.target_speed_mps
         self.reset()
 
     @property
     def cpg_weight(self) -> float:
-        return self.gate.cpg_weight
+        """The CPG's weight in the last blend (w, or lower in a probe): what a rollout's trace records."""
+        return self.gate.blend_weight
 
     def new_episode(self, rng: np.random.Generator | None = None) -> None:
         """Before a rollout: the actor's episode starts with a fresh random generator from ``rng``."""
@@ -147,6 +181,7 @@ class GatedMotor:
         """The body was reset: the actor's episode starts again; the next state's heading is forward."""
         self._start_yaw = None
         self.actor.reset()
+        self.gate.restart()
 
     def on_fall(self) -> None:
         """The robot fell: the gate registers it (competence pays for it)."""
@@ -155,7 +190,7 @@ class GatedMotor:
     def __call__(self, state: BodyState, cpg_command: np.ndarray) -> np.ndarray:
         if self._start_yaw is None:
             self._start_yaw = state.yaw
-        obs = ActorObservation(state, self.cpg.phases, cpg_command, self.gate.cpg_weight, self.standing_height,
+        obs = ActorObservation(state, self.cpg.phases, cpg_command, self.gate.blend_weight, self.standing_height,
                                self._start_yaw)
         action = check_command(self.actor.act(obs), self.actor.n_commands)
         speed = forward_speed(state, self._start_yaw)
@@ -174,17 +209,18 @@ class ActionGate:
     blend in :attr:`motor`.
 
     Args:
-        gate: the actor's competence and gate.
+        gate: the actor's competence and gate (an :class:`ActorGate` or a ``ProbeGate``).
     """
 
     acts = True
 
-    def __init__(self, gate: ActorGate) -> None:
+    def __init__(self, gate) -> None:
         self.gate = gate
         self.reset()
 
     def reset(self) -> None:
         """The body was reset: speed is measured along the next state's heading."""
+        self.gate.restart()
         self.start_yaw: float | None = None
         self.action: np.ndarray | None = None
         self.motor: np.ndarray | None = None

@@ -1,0 +1,300 @@
+"""Competence earned by walking: the gate lends the actor control in guarded probes.
+
+The agreement rule (:mod:`spinalcpg.gating.competence`) scores how well the
+actor's command predicts the command sent, which is still mostly the CPG's: it
+can only reward an actor that copies the CPG. The specification measures
+competence by "sustained forward velocity without falls", a property of the
+actor only while the actor is in control. :class:`ProbeGate` therefore lends it
+control, briefly and under guard, and scores what happens.
+
+**Probes.** Every ``interval_s`` seconds at the gate's weight ``w`` the gate
+lowers the blend weight of the CPG from ``w`` to the probe weight
+
+    w_probe = max(min_weight, w - depth),   depth = depth_start + (depth_end - depth_start) x competence
+
+in ``ramp_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
+and ramps back in ``ramp_s``: probes grow deeper (``w`` falls and ``depth`` grows) and
+longer as competence grows, and are bounded by ``min_weight`` <= ``w_probe`` < ``w``
+and ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe goes from
+0.9 to 0.3 for 1 s; at competence 1, from 0.4 to 0.1 for 3 s.
+
+**The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
+holds part of the control, in probes and between them; a trip (tilt, sink, spin,
+slow) sets the blend weight to 1, the CPG alone, from the same control step, holds it
+``recovery_s`` and ramps back to ``w`` in ``ramp_s``.
+
+**Competence** is the actor's score in its probes, against the CPG's own
+forward speed on the same robot, seed and heading control (``reference_speed_mps``,
+:func:`~spinalcpg.sim.calibration.cpg_only_speed`). A probe's score, over its hold
+after the first ``settle_s``, is
+
+    q = clip((v / v_cpg - speed_zero) / (speed_full - speed_zero), 0, 1) x mean upright_score(up_z)
+
+(0 for a probe the guard ended); ``competence += competence_rate x (q - competence)``
+per probe, and per guard trip between probes with ``q = 0``. A fall costs ``fall_cost``
+at once. ``w`` follows ``CompetenceGate.weight(competence)`` through the same
+:class:`~spinalcpg.gating.competence.RateLimitedGate` as the agreement rule. A zero
+actor's probes leave the CPG a fraction of its amplitude, which walks at under half
+its speed (hand-tuned Go2 trot: 0.16 m/s of 1.64 at blend weight 0.3) and trips
+"slow": it earns nothing.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from spinalcpg.bodies.base import BodyState
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, WindowRecord
+from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, upright_score
+from spinalcpg.gating.guard import GuardThresholds, ProbeGuard
+from spinalcpg.params import check_fields, param
+
+#: The probe's phases: at w, ramping in, holding, ramping out, CPG alone after a trip.
+PHASES: tuple[str, ...] = ("wait", "in", "hold", "out", "recover")
+
+
+@dataclass(frozen=True)
+class ProbeConfig:
+    """How the gate probes (see the module docstring).
+
+    Attributes:
+        interval_s: time at the gate's w before each probe (after a probe, a reset or a
+            recovery) [s, [0.1, 1e4]]; default 4.0.
+        hold_start_s: a probe's hold at competence 0 [s, (0, 60]]; default 1.0.
+        hold_end_s: a probe's hold at competence 1 [s, [hold_start_s, 60]]; default 3.0.
+        ramp_s: ramp from w to the probe weight and back [s, [0, 5]]; default 0.2.
+        settle_s: start of the hold that is not scored [s, [0, hold_start_s)]; default 0.3.
+        depth_start: how far below w a probe goes at competence 0 [-, (0, 1]]; default 0.6.
+        depth_end: the same at competence 1 [-, [depth_start, 1]]; default 0.8.
+        min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.1.
+        recovery_s: CPG alone after a guard trip [s, [0, 60]]; default 1.0.
+        competence_rate: share of a probe's score taken into competence [-, (0, 1]]; default 0.2.
+        fall_cost: competence lost per fall [-, [0, 1]]; default 0.3.
+        speed_zero: speed / CPG speed that scores 0 [-, [0, 1)]; default 0.5.
+        speed_full: speed / CPG speed that scores fully [-, (speed_zero, 2]]; default 1.0.
+    """
+
+    interval_s: float = param(4.0, "s", 0.1, 1e4, "time at w between probes")
+    hold_start_s: float = param(1.0, "s", 0.0, 60.0, "probe hold at competence 0", open_low=True)
+    hold_end_s: float = param(3.0, "s", 0.0, 60.0, "probe hold at competence 1", open_low=True)
+    ramp_s: float = param(0.2, "s", 0.0, 5.0, "ramp into and out of a probe")
+    settle_s: float = param(0.3, "s", 0.0, 60.0, "unscored start of the hold")
+    depth_start: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at competence 0", open_low=True)
+    depth_end: float = param(0.8, "-", 0.0, 1.0, "probe depth below w at competence 1", open_low=True)
+    min_weight: float = param(0.1, "-", 0.0, 1.0, "lowest CPG weight in a probe")
+    recovery_s: float = param(1.0, "s", 0.0, 60.0, "CPG alone after a trip")
+    competence_rate: float = param(0.2, "-", 0.0, 1.0, "share of a probe's score taken", open_low=True)
+    fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
+    speed_zero: float = param(0.5, "-", 0.0, 1.0, "speed fraction scoring 0")
+    speed_full: float = param(1.0, "-", 0.0, 2.0, "speed fraction scoring 1", open_low=True)
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+        for name, value, low in (("hold_end_s", self.hold_end_s, self.hold_start_s),
+                                 ("depth_end", self.depth_end, self.depth_start),
+                                 ("speed_full", self.speed_full, self.speed_zero)):
+            if value < low or (name == "speed_full" and value == low):
+                raise ValueError(f"{name} must be {'>' if name == 'speed_full' else '>='} {low}, got {value!r}")
+        if not self.settle_s < self.hold_start_s:
+            raise ValueError(f"settle_s must be < hold_start_s {self.hold_start_s}, got {self.settle_s!r}")
+        if self.speed_zero >= 1.0:
+            raise ValueError(f"speed_zero must be < 1, got {self.speed_zero!r}")
+
+    def depth(self, competence: float) -> float:
+        return self.depth_start + (self.depth_end - self.depth_start) * competence
+
+    def hold_s(self, competence: float) -> float:
+        return self.hold_start_s + (self.hold_end_s - self.hold_start_s) * competence
+
+    def score(self, speed_fraction: float, upright: float) -> float:
+        """A probe's score from its mean speed / CPG speed and its mean upright score."""
+        speed = (speed_fraction - self.speed_zero) / (self.speed_full - self.speed_zero)
+        return min(1.0, max(0.0, speed)) * upright
+
+
+def _steps(seconds: float, dt: float) -> int:
+    return int(round(seconds / dt))
+
+
+class ProbeGate:
+    """Competence from guarded probes, the rate-limited weight w, and the blend (see the module docstring).
+
+    The same interface as :class:`~spinalcpg.gating.actor_gate.ActorGate`: ``step`` blends one
+    command and updates everything; ``restart`` after every reset of the body.
+
+    Args:
+        reference_speed_mps: the CPG's own forward speed on this robot (m/s), > 0.
+        control_dt: control period (s), > 0.
+        standing_height: the body's standing trunk height (m), > 0.
+        config: how to probe.
+        thresholds: where the guard trips.
+        gate: the rate-limited gate; ``RateLimitedGate()`` when None.
+
+    Attributes:
+        cpg_weight: w, the gate's weight between probes.
+        blend_weight: the CPG's weight in the blend this step (w, lower in a probe, 1 after a trip).
+        phase: one of :data:`PHASES`.
+        probes, failed, trips, probe_falls: probes begun, probes the guard ended, guard trips
+            (in probes and between them), falls during a probe or its recovery.
+        last_trip: the last trip's reason (:data:`~spinalcpg.gating.guard.TRIPS`), or None.
+        last_score: the last probe's score (0 for a failed one).
+    """
+
+    def __init__(self, reference_speed_mps: float, control_dt: float, standing_height: float,
+                 config: ProbeConfig = ProbeConfig(), thresholds: GuardThresholds = GuardThresholds(),  # noqa: B008
+                 gate: RateLimitedGate | None = None) -> None:
+        if not isinstance(config, ProbeConfig):
+            raise ValueError(f"config must be a ProbeConfig, got {type(config).__name__}")
+        self.config = config
+        self.guard = ProbeGuard(thresholds, standing_height, reference_speed_mps, control_dt)
+        self.gate = gate if gate is not None else RateLimitedGate()
+        # the agreement rule's estimator, run alongside for the per-second curve (agreement, speed)
+        self.windows = CompetenceEstimator(TARGET_SPEED_FRACTION * reference_speed_mps, control_dt)
+        self.reference_speed_mps = float(reference_speed_mps)
+        self.control_dt = float(control_dt)
+        self._ramp = _steps(config.ramp_s, control_dt)
+        self._settle = _steps(config.settle_s, control_dt)
+        self.history: list[WindowRecord] = []
+        self.reset()
+
+    @property
+    def cpg_weight(self) -> float:
+        return self.gate.weight
+
+    @property
+    def target_speed_mps(self) -> float:
+        return self.windows.target_speed_mps
+
+    def reset(self) -> None:
+        """A new actor's life: competence 0, the gate's starting weight, no probes, no history."""
+        self.competence = 0.0
+        self.gate.reset()
+        self.windows.reset()
+        self.history.clear()
+        self.steps = self.falls = self.probes = self.failed = self.trips = self.probe_falls = 0
+        self.last_trip: str | None = None
+        self.last_score = 0.0
+        self.probe_weight = self.gate.weight
+        self._from_probe = False
+        self._window_min = 1.0
+        self.restart()
+
+    def restart(self) -> None:
+        """The body was reset: the guard re-arms and the next probe waits ``interval_s``."""
+        self.guard.reset()
+        self._enter("wait")
+        self.blend_weight = self.gate.weight
+
+    def _enter(self, phase: str) -> None:
+        self.phase = phase
+        self._k = 0
+        if phase == "wait":
+            self._length = _steps(self.config.interval_s, self.control_dt)
+
+    def _fold(self, score: float) -> None:
+        self.competence = min(1.0, max(0.0, self.competence + self.config.competence_rate * (score - self.competence)))
+
+    def fall(self) -> None:
+        """Register a fall at once: competence pays ``fall_cost``; a fall in a probe or its recovery is counted."""
+        self.falls += 1
+        if self.phase in ("in", "hold", "out") or (self.phase == "recover" and self._from_probe):
+            self.probe_falls += 1
+        self.competence = max(0.0, self.competence - self.config.fall_cost)
+        self.windows.fall()
+
+    def _trip(self, reason: str) -> None:
+        self.trips += 1
+        self.last_trip = reason
+        self._from_probe = self.phase in ("in", "hold", "out")
+        if self._from_probe:
+            self.failed += 1
+            self.last_score = 0.0
+        self._fold(0.0)
+        self._enter("recover")
+
+    def _start_probe(self) -> None:
+        c, w = self.competence, self.gate.weight
+        self.probes += 1
+        self.probe_weight = min(w, max(self.config.min_weight, w - self.config.depth(c)))
+        self._hold = max(self._settle + 1, _steps(self.config.hold_s(c), self.control_dt))
+        self._speed_sum = self._upright_sum = 0.0
+        self._scored = 0
+        self.guard.arm()
+        self._enter("in")
+
+    def _weight_now(self) -> float:
+        """The blend weight of this step, and the phase advanced by one step."""
+        w, k, ramp = self.gate.weight, self._k, self._ramp
+        self._k += 1
+        if self.phase == "wait":
+            if k + 1 >= self._length:
+                self._start_probe()
+            return w
+        if self.phase == "in":
+            if k + 1 >= ramp:
+                self._enter("hold")
+            return self.probe_weight if ramp == 0 else w + (self.probe_weight - w) * (k + 1) / ramp
+        if self.phase == "hold":
+            if k + 1 >= self._hold:
+                self._end_probe()
+            return self.probe_weight
+        if self.phase == "out":
+            if k + 1 >= ramp:
+                self._enter("wait")
+            return w if ramp == 0 else self.probe_weight + (w - self.probe_weight) * (k + 1) / ramp
+        recovery = _steps(self.config.recovery_s, self.control_dt)  # "recover"
+        if k < recovery:
+            return 1.0
+        if k + 1 >= recovery + ramp:
+            self.guard.arm()
+            self._enter("wait")
+            return w
+        return 1.0 + (w - 1.0) * (k + 1 - recovery) / ramp
+
+    def _end_probe(self) -> None:
+        n = max(self._scored, 1)
+        self.last_score = self.config.score(self._speed_sum / n / self.reference_speed_mps, self._upright_sum / n)
+        self._fold(self.last_score)
+        self._enter("out")
+
+    def step(self, state: BodyState, speed: float, cpg_command: np.ndarray, actor_command: np.ndarray) -> np.ndarray:
+        """Guard, blend, score, update competence and w; returns the motor command.
+
+        Args:
+            state: the state the actor saw (the outcome of the previous command).
+            speed: its trunk velocity along the episode's start heading (m/s).
+            cpg_command: the CPG's command this step.
+            actor_command: the actor's (checked) command this step.
+        """
+        trip = self.guard.check(state, speed)
+        if trip is not None and self.phase != "recover" and self.blend_weight < 1.0:
+            self._trip(trip)
+        if self.phase == "hold" and self._k >= self._settle:
+            self._speed_sum += speed
+            self._upright_sum += upright_score(state.up_z)
+            self._scored += 1
+        self.blend_weight = self._weight_now()
+        motor = self.gate.gate.blend(cpg_command, actor_command, self.blend_weight)
+        self.gate.step(self.competence, self.control_dt)
+        self.steps += 1
+        self._window_min = min(self._window_min, self.blend_weight)
+        windows = self.windows.windows
+        self.windows.update(actor_command, motor, speed, state.up_z)
+        if self.windows.windows != windows:
+            agreement, _, _, _, mean_speed = self.windows.last_window
+            self.history.append(WindowRecord(
+                self.steps, self.steps * self.control_dt, self.competence, self.gate.weight, agreement, mean_speed,
+                self.last_score, self.falls, self._window_min, self.probes, self.trips))
+            self._window_min = 1.0
+        return motor
+
+    def info(self) -> dict:
+        """The gate's state, for the Gymnasium environments' ``info``."""
+        return {"gate": "probe", "competence": self.competence, "cpg_weight": self.cpg_weight,
+                "blend_weight": self.blend_weight,
+                "probe": {"phase": self.phase, "weight": self.probe_weight if self.phase in ("in", "hold", "out")
+                          else None, "probes": self.probes, "failed": self.failed, "trips": self.trips,
+                          "last_trip": self.last_trip, "last_score": self.last_score,
+                          "probe_falls": self.probe_falls}}
