@@ -1,5 +1,8 @@
 """The competence gate's handover: an actor learns online on the Go2 for 150k control steps.
 
+By default under the agreement rule (``--gate agreement``), the figures below; the probe
+gate's figures are ``benchmarks/bench_probe_gate.py``'s.
+
 Reproduces the issue's figures and writes the learning curve (PNG) and the data (JSON):
 
 * ``--actor snn`` (default): at the end w <= 0.45, and over the last 50k steps
@@ -23,7 +26,7 @@ from tqdm import tqdm
 
 from spinalcpg.cli.common import write_json
 from spinalcpg.cli.learn import print_final
-from spinalcpg.learning.run import ACTORS, ROW_HEADER, format_row, plot_learning_curve, run_learning
+from spinalcpg.learning.run import ACTORS, GATES, ROW_HEADER, format_row, plot_learning_curve, run_learning
 from spinalcpg.presets import maneuvering_variant
 
 #: Figures the issue asks for.
@@ -63,6 +66,7 @@ def main() -> int:
     p.add_argument("--robot", default="go2")
     p.add_argument("--steps", type=int, default=150_000)
     p.add_argument("--seed", type=int, default=0)
+    p.add_argument("--gate", default="agreement", choices=GATES, help="the competence rule (default agreement)")
     p.add_argument("--config", default=None, metavar="FILE",
                    help="cpg_config.json (default: the shipped config `spinalcpg learn` uses, the 'handtuned' trot)")
     p.add_argument("--out", default="handover", help="output prefix: OUT.png and OUT.json (default handover)")
@@ -71,11 +75,12 @@ def main() -> int:
     if args.actor_speed:
         actor_speed(20_000)
         return 0
-    print(f"bench_handover: {args.robot}, {args.actor}, {args.steps} steps, seed {args.seed}, "
+    print(f"bench_handover: {args.robot}, {args.actor}, {args.gate} gate, {args.steps} steps, seed {args.seed}, "
           f"config {args.config or 'shipped'}")
     print(ROW_HEADER)
     variant = None if args.config else maneuvering_variant(args.robot)
-    result = run_learning(args.robot, args.actor, args.steps, args.seed, config_path=args.config, variant=variant,
+    result = run_learning(args.robot, args.actor, args.steps, args.seed, gate=args.gate, config_path=args.config,
+                          variant=variant,
                           on_row=lambda r: tqdm.write(format_row(r)))
     print_final(result)
     weights = np.array([h.cpg_weight for h in result.history])

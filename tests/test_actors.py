@@ -119,6 +119,43 @@ def test_spiking_actor_learns_the_walking_command(go2):
     assert last > 0.5 > 0.2 > first
 
 
+def test_a_gait_actor_keeps_its_lag_and_the_agreement_rule_scores_it_zero(go2):
+    """The evolved trot as the actor, a quarter cycle behind the CPG's rhythm (no physics)."""
+    from spinalcpg.conventions import TWO_PI, wrap_angle
+    from spinalcpg.learning.run import GAIT_LAG, make_actor
+
+    body, cpg, _ = build("go2", None, None, "handtuned")  # joint scale 0.6 rad; the evolved trot's 0.436
+    actor = make_actor("gait:src/spinalcpg/presets/data/go2_trot.json", 12, body.control_dt, body=body)
+    assert actor.command_scale[[0, 1, 2]] == pytest.approx([1.0, 0.7264, 0.7302], abs=1e-4)
+    state = body.reset()
+    cpg.reset()
+    estimator = CompetenceEstimator(TARGET_SPEED, body.control_dt)
+    for _ in range(1000):
+        command = cpg.step(body.control_dt)
+        a = actor.act(ActorObservation(state, cpg.phases, command, 0.9, body.standing_height, 0.0))
+        assert a.shape == (12,) and np.all(np.isfinite(a)) and np.all(np.abs(a) <= 1.0)
+        estimator.update(a, 0.9 * command + 0.1 * a, 1.5, 1.0)
+    assert abs(wrap_angle(actor.cpg.phases[0] - (cpg.phases[0] - TWO_PI * GAIT_LAG))) < 1e-6
+    assert estimator.competence == 0.0 and max(estimator.last_window[0], 0.0) < 0.1
+    with pytest.raises(ValueError, match="lag"):
+        type(actor)(actor.cpg, body.control_dt, lag=1.0)
+    with pytest.raises(ValueError, match="actor"):
+        make_actor("gait:", 12, body.control_dt, body=body)
+
+
+def test_a_zero_actor_s_probes_on_the_go2_are_caught_without_a_fall(go2):
+    from spinalcpg.gating.probe import ProbeGate
+
+    body, cpg = go2
+    gate = ProbeGate(2.5, body.control_dt, body.standing_height)  # the evolved trot's speed
+    motor = GatedMotor(ZeroActor(12), cpg, body, gate)
+    result = run_rollout(body, cpg, 16.0, 0, motor=motor, descending=HeadingController(), perturbation=0.5,
+                         record=True)
+    assert result.falls == 0 and gate.probes >= 2 and gate.last_score == 0.0
+    assert gate.competence == 0.0 and gate.cpg_weight == pytest.approx(0.9)
+    assert result.trace.cpg_weight.min() <= 0.5 + 1e-9  # the trace records the blend: the probes lent control
+
+
 def test_bad_actor_commands_are_rejected():
     with pytest.raises(ValueError, match="actor command"):
         check_command(np.full(12, np.nan), 12)

@@ -62,7 +62,32 @@ def test_go2_env_is_truncated_at_its_time_limit(go2_env):
     for _ in range(1000):  # a CPG copy: the action is the CPG's command of the step
         _, _, terminated, truncated, info = go2_env.step(info["cpg_command"].astype(np.float32))
         assert not terminated
-    assert truncated and info["competence"] > 0.3  # a CPG copy earns 1 - exp(-10 s / 20 s) in 10 s
+    # a CPG copy's one probe in 10 s (at 4 s, 1 s ramps and a 1 s hold) scores fully: competence_rate 0.25
+    assert truncated and info["probe"]["probes"] == 1 and info["probe"]["failed"] == 0
+    assert info["competence"] == pytest.approx(0.25, abs=0.02)
+
+
+def test_go2_env_info_shows_the_probe_and_the_agreement_rule_is_there_by_name():
+    from spinalcpg.presets import preset_path
+
+    # the hand-tuned trot, whose CPG-only speed (1.56 m/s) the target 1.3 = 0.8 x 1.625 m/s stands for
+    env = gym.make("spinalcpg/Go2-v0", target_speed_mps=TARGET_SPEED,
+                   config_path=str(preset_path("go2", "trot", "handtuned")))
+    _, info = env.reset(seed=0)
+    assert info["gate"] == "probe" and info["probe"]["phase"] == "wait" and info["probe"]["weight"] is None
+    seen = []
+    for _ in range(700):  # a zero actor: its first probe (at 4 s) slows the robot and the guard ends it
+        _, _, terminated, _, info = env.step(np.zeros(12, dtype=np.float32))
+        assert not terminated
+        seen.append((info["probe"]["phase"], info["blend_weight"], info["cpg_weight"]))
+    assert {"wait", "in", "hold"} <= {phase for phase, _, _ in seen}
+    assert min(b for _, b, _ in seen) == pytest.approx(0.5) and min(w for _, _, w in seen) == pytest.approx(0.9)
+    assert info["probe"]["probes"] == 1 and info["probe"]["last_score"] == 0.0 and info["competence"] == 0.0
+    env.close()
+    env = gym.make("spinalcpg/Go2-v0", target_speed_mps=TARGET_SPEED, gate="agreement")
+    _, info = env.reset(seed=0)
+    assert info["gate"] == "agreement" and info["probe"] is None and info["blend_weight"] == info["cpg_weight"]
+    env.close()
 
 
 def test_ppo_trains_on_the_go2_env(go2_env):

@@ -183,7 +183,8 @@ VERBS = {
     "protocol": {k: COMMON[k] for k in ("--config", "--gait", "--seconds", "--perturbation", "--json")}
     | {"--seeds": NUMBERS},
     "fetch": {**COMMON, **ROBOT, "--ball": NUMBERS, "--no-brake": None, "--plot": OUTPUTS},
-    "learn": {**COMMON, **ROBOT, "--actor": ["snn", "zero", "x"], "--steps": NUMBERS, "--plot": OUTPUTS},
+    "learn": {**COMMON, **ROBOT, "--actor": ["snn", "zero", "x", "gait:", "gait:cfg.json"], "--steps": NUMBERS,
+              "--plot": OUTPUTS, "--gate": ["probe", "agreement", "x"]},
     "gaits": {"--seconds": NUMBERS, "--seed": NUMBERS, "--perturbation": NUMBERS, "--out": OUTPUTS + ["none"],
               "--json": OUTPUTS, "--variant": ["handtuned", "nope"]},
     "evolve": {**COMMON, "--robot": ROBOT["--robot"], "--out": OUTPUTS, "--checkpoint": OUTPUTS + CONFIGS,

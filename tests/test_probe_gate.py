@@ -5,8 +5,9 @@ import pytest
 
 from spinalcpg.bodies.base import BodyState
 from spinalcpg.gating import CompetenceGate
+from spinalcpg.gating.competence import RateLimitedGate
 from spinalcpg.gating.guard import TRIPS, GuardThresholds, ProbeGuard
-from spinalcpg.gating.probe import ProbeConfig, ProbeGate
+from spinalcpg.gating.probe import PROBING, ProbeConfig, ProbeGate
 
 DT = 0.01
 V_CPG = 1.6
@@ -19,9 +20,17 @@ def _state(t=0.0, roll=0.0, pitch=0.0, height=HEIGHT, rates=(0.0, 0.0), yaw_rate
                      roll=roll, pitch=pitch, angular_velocity=np.array([*rates, yaw_rate]))
 
 
+#: Probes every second and a gate five times faster than the default, for short tests.
+FAST = ProbeConfig(interval_s=1.0, competence_rate=0.3, ramp_s=0.5)
+
+
+def _fast_gate(config=FAST):
+    return ProbeGate(V_CPG, DT, HEIGHT, config, gate=RateLimitedGate(max_fall_per_s=0.05))
+
+
 #: One state per trip condition, each just past its default threshold.
 TRIPPING = {
-    "tilt": dict(roll=0.31), "sink": dict(height=0.79 * HEIGHT), "spin": dict(rates=(3.5, 3.0)),
+    "tilt": dict(roll=0.41), "sink": dict(height=0.79 * HEIGHT), "spin": dict(rates=(4.5, 4.0)),
 }
 
 
@@ -47,7 +56,7 @@ def test_the_guard_trips_on_each_condition_and_not_on_a_trot():
     for k in range(300):  # a trot's own excursions: 0.09 rad, 2.2 rad/s, 0.9 x height, at speed
         assert guard.check(_state(k * DT, roll=0.09, pitch=-0.09, height=0.9 * HEIGHT, rates=(1.5, 1.6),
                                   yaw_rate=1.0), V_CPG) is None
-    for reason, kwargs in {**TRIPPING, "spin_yaw": dict(yaw_rate=-2.6)}.items():
+    for reason, kwargs in {**TRIPPING, "spin_yaw": dict(yaw_rate=-3.1)}.items():
         assert guard.check(_state(**kwargs), V_CPG) == reason.split("_")[0]
     slow = ProbeGuard(GuardThresholds(), HEIGHT, V_CPG, DT)
     reasons = [slow.check(_state(), 0.3 * V_CPG) for _ in range(200)]
@@ -72,17 +81,17 @@ def test_a_trip_returns_control_to_the_cpg_within_one_step(reason, when):
 
 
 def test_a_zero_actor_earns_nothing_and_w_stays_up():
-    gate = ProbeGate(V_CPG, DT, HEIGHT)
-    log = _walk(gate, 0.0, 120.0)
+    gate = _fast_gate()
+    log = _walk(gate, 0.0, 60.0)
     assert gate.probes >= 15
     assert gate.competence == 0.0 and gate.last_score == 0.0
     assert min(row[3] for row in log) == pytest.approx(CompetenceGate().w_start)
-    assert min(row[0] for row in log) < 0.5  # it was lent control, and lost nothing by it
+    assert min(row[0] for row in log) <= 0.5 + 1e-9  # it was lent control, and lost nothing by it
 
 
 def test_a_cpg_copy_earns_the_floor():
-    gate = ProbeGate(V_CPG, DT, HEIGHT)
-    log = _walk(gate, 1.0, 200.0)
+    gate = _fast_gate()
+    log = _walk(gate, 1.0, 60.0)
     assert gate.failed == 0 and gate.competence > 0.99
     assert log[-1][3] == pytest.approx(CompetenceGate().w_floor, abs=1e-2)
     w = np.array([row[3] for row in log])
@@ -91,22 +100,23 @@ def test_a_cpg_copy_earns_the_floor():
 
 def test_a_half_speed_actor_earns_part():
     """An actor whose own walking makes half the CPG's speed: its probes score part, w stays well above the floor."""
-    gate = ProbeGate(V_CPG, DT, HEIGHT)
-    _walk(gate, 0.5, 120.0)
+    gate = _fast_gate()
+    _walk(gate, 0.5, 60.0)
     assert 0.05 < gate.competence < 0.5 and gate.failed == 0 and gate.cpg_weight > 0.7
 
 
 def test_probes_are_bounded_in_length_and_depth():
-    config = ProbeConfig()
-    gate = ProbeGate(V_CPG, DT, HEIGHT, config)
-    log = _walk(gate, 1.0, 200.0)
+    config = FAST
+    gate = _fast_gate(config)
+    log = _walk(gate, 1.0, 60.0)
     blend = np.array([row[0] for row in log])
     w = np.array([row[3] for row in log])
     assert blend.min() >= config.min_weight - 1e-12 and np.all(blend <= np.maximum(w, 1.0))
-    in_probe = np.array([row[1] in ("in", "hold", "out") for row in log])
+    in_probe = np.array([row[1] in PROBING for row in log])
     edges = np.flatnonzero(np.diff(in_probe.astype(int)))
+    edges = edges[:len(edges) // 2 * 2]  # whole probes only
     lengths = edges[1::2] - edges[::2]
-    assert len(lengths) >= 20
+    assert len(lengths) >= 12
     assert lengths.max() * DT <= 2 * config.ramp_s + config.hold_end_s + 1e-9
     assert lengths[0] * DT == pytest.approx(2 * config.ramp_s + config.hold_start_s, abs=2 * DT)
     assert lengths[-1] > lengths[0]  # bolder as competence grows: longer ...

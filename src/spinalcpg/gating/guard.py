@@ -8,10 +8,10 @@ While an actor holds part of the control (the blend weight of the CPG below 1),
 * ``sink``: trunk height above the ground below ``min_height_fraction`` x standing height;
 * ``spin``: the trunk's roll-pitch rate (gyroscope, the norm of the two) above
   ``max_tilt_rate_rps``, or ``|yaw rate|`` above ``max_yaw_rate_rps``;
-* ``slow``: the forward speed, smoothed with time constant ``speed_tau_s``, below
-  ``min_speed_fraction`` x the reference speed (the CPG's own), once ``speed_grace_s``
-  have passed since the guard was armed (a reset, a probe's start: the robot needs
-  time to change speed).
+* ``slow`` (in a probe only, see ``check``: speed is what a probe measures, not a danger): the forward
+  speed, smoothed with time constant ``speed_tau_s``, below ``min_speed_fraction`` x the
+  reference speed (the CPG's own), once ``speed_grace_s`` have passed since the guard was
+  armed (a probe's start: the robot needs time to change speed).
 
 The gate (:mod:`spinalcpg.gating.probe`) blends at CPG weight 1 from the step
 the trip is reported on, so the command sent after the tripping state is the
@@ -43,8 +43,8 @@ class GuardThresholds:
         max_tilt_rad: largest |roll| or |pitch| [rad, (0, 1.2]]; default 0.3 (17 deg).
         min_height_fraction: lowest trunk height / standing height
             [-, [FALL_HEIGHT_FRACTION = 0.45, 1]]; default 0.8.
-        max_tilt_rate_rps: largest norm of the roll and pitch rates [rad/s, (0, 50]]; default 4.5.
-        max_yaw_rate_rps: largest |yaw rate| [rad/s, (0, 50]]; default 2.5.
+        max_tilt_rate_rps: largest norm of the roll and pitch rates [rad/s, (0, 50]]; default 6.0.
+        max_yaw_rate_rps: largest |yaw rate| [rad/s, (0, 50]]; default 3.0.
         min_speed_fraction: lowest smoothed forward speed / reference speed [-, [0, 1]]; default 0.5.
         speed_tau_s: time constant of the speed smoothing [s, (0, 10]]; default 0.3.
         speed_grace_s: time after arming before the speed is checked [s, [0, 60]]; default 1.0.
@@ -52,8 +52,8 @@ class GuardThresholds:
 
     max_tilt_rad: float = param(0.3, "rad", 0.0, 1.2, "largest |roll| or |pitch|", open_low=True)
     min_height_fraction: float = param(0.8, "-", FALL_HEIGHT_FRACTION, 1.0, "lowest height / standing height")
-    max_tilt_rate_rps: float = param(4.5, "rad/s", 0.0, 50.0, "largest roll-pitch rate", open_low=True)
-    max_yaw_rate_rps: float = param(2.5, "rad/s", 0.0, 50.0, "largest |yaw rate|", open_low=True)
+    max_tilt_rate_rps: float = param(6.0, "rad/s", 0.0, 50.0, "largest roll-pitch rate", open_low=True)
+    max_yaw_rate_rps: float = param(3.0, "rad/s", 0.0, 50.0, "largest |yaw rate|", open_low=True)
     min_speed_fraction: float = param(0.5, "-", 0.0, 1.0, "lowest smoothed speed / reference speed")
     speed_tau_s: float = param(0.3, "s", 0.0, 10.0, "speed smoothing time constant", open_low=True)
     speed_grace_s: float = param(1.0, "s", 0.0, 60.0, "time before the speed is checked")
@@ -95,8 +95,9 @@ class ProbeGuard:
         """Restart the speed's grace period (a probe starts)."""
         self._since_armed = 0.0
 
-    def check(self, state: BodyState, speed_mps: float) -> str | None:
-        """The trip reason for ``state`` and its forward ``speed_mps`` (m/s), or None; call once a step."""
+    def check(self, state: BodyState, speed_mps: float, probing: bool = True) -> str | None:
+        """The trip reason for ``state`` and its forward ``speed_mps`` (m/s), or None; call once a step
+        (``probing``: whether to check ``slow``, which the gate does while a probe ramps in and holds)."""
         t = self.thresholds
         self.speed = speed_mps if self.speed is None else self.speed + self._k_speed * (speed_mps - self.speed)
         self._since_armed += self.control_dt
@@ -107,6 +108,6 @@ class ProbeGuard:
         wx, wy, _ = state.angular_velocity
         if math.hypot(wx, wy) > t.max_tilt_rate_rps or abs(state.yaw_rate) > t.max_yaw_rate_rps:
             return "spin"
-        if self._since_armed >= t.speed_grace_s and self.speed < self.min_speed:
+        if probing and self._since_armed >= t.speed_grace_s and self.speed < self.min_speed:
             return "slow"
         return None

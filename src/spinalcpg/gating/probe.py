@@ -15,13 +15,16 @@ lowers the blend weight of the CPG from ``w`` to the probe weight
 in ``ramp_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
 and ramps back in ``ramp_s``: probes grow deeper (``w`` falls and ``depth`` grows) and
 longer as competence grows, and are bounded by ``min_weight`` <= ``w_probe`` < ``w``
-and ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe goes from
-0.9 to 0.3 for 1 s; at competence 1, from 0.4 to 0.1 for 3 s.
+and ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe
+goes from 0.9 to 0.5 for 1 s; at competence 1, from 0.4 to 0.3 for 3 s.
+
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
-holds part of the control, in probes and between them; a trip (tilt, sink, spin,
-slow) sets the blend weight to 1, the CPG alone, from the same control step, holds it
-``recovery_s`` and ramps back to ``w`` in ``ramp_s``.
+holds part of the control: tilt, sink and spin in probes and between them, slow while
+a probe ramps in and holds. A trip sets the blend weight to 1, the CPG alone, from the
+same control step, holds it ``recovery_s`` and ramps back to ``w`` in ``ramp_s``. A
+trip ramping in or holding fails the probe (score 0); one between probes scores 0 too;
+one while the probe ramps out (already scored) only hands control back.
 
 **Competence** is the actor's score in its probes, against the CPG's own
 forward speed on the same robot, seed and heading control (``reference_speed_mps``,
@@ -34,9 +37,9 @@ after the first ``settle_s``, is
 per probe, and per guard trip between probes with ``q = 0``. A fall costs ``fall_cost``
 at once. ``w`` follows ``CompetenceGate.weight(competence)`` through the same
 :class:`~spinalcpg.gating.competence.RateLimitedGate` as the agreement rule. A zero
-actor's probes leave the CPG a fraction of its amplitude, which walks at under half
-its speed (hand-tuned Go2 trot: 0.16 m/s of 1.64 at blend weight 0.3) and trips
-"slow": it earns nothing.
+actor's probes leave the CPG a fraction of its amplitude, which walks at about half
+its speed or less (hand-tuned Go2 trot: 0.91 m/s of 1.64 at blend weight 0.6, 0.37 at
+0.4) and trips "slow" or scores 0: it earns nothing.
 """
 
 from __future__ import annotations
@@ -51,8 +54,10 @@ from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, up
 from spinalcpg.gating.guard import GuardThresholds, ProbeGuard
 from spinalcpg.params import check_fields, param
 
-#: The probe's phases: at w, ramping in, holding, ramping out, CPG alone after a trip.
+#: The probe's phases: at w, ramping in, holding (scored), ramping out, CPG alone after a trip.
 PHASES: tuple[str, ...] = ("wait", "in", "hold", "out", "recover")
+#: The phases in which the actor holds a probe's share of the control.
+PROBING: tuple[str, ...] = ("in", "hold", "out")
 
 
 @dataclass(frozen=True)
@@ -64,30 +69,33 @@ class ProbeConfig:
             recovery) [s, [0.1, 1e4]]; default 4.0.
         hold_start_s: a probe's hold at competence 0 [s, (0, 60]]; default 1.0.
         hold_end_s: a probe's hold at competence 1 [s, [hold_start_s, 60]]; default 3.0.
-        ramp_s: ramp from w to the probe weight and back [s, [0, 5]]; default 0.2.
+        ramp_s: ramp from w to the probe weight and back [s, [0, 5]]; default 0.5 (an actor a
+            quarter cycle out of step, ramped back in 0.2 s, threw the Go2's trunk past the guard).
         settle_s: start of the hold that is not scored [s, [0, hold_start_s)]; default 0.3.
-        depth_start: how far below w a probe goes at competence 0 [-, (0, 1]]; default 0.6.
-        depth_end: the same at competence 1 [-, [depth_start, 1]]; default 0.8.
-        min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.1.
+        depth_start: how far below w a probe goes at competence 0 [-, (0, 1]]; default 0.4.
+        depth_end: the same at competence 1 [-, [depth_start, 1]]; default 0.6.
+        min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.3 (an actor
+            a quarter cycle out of step with the CPG, the evolved trot on the hand-tuned one, fell after
+            probes at 0.1 and 0.2 on the Go2).
         recovery_s: CPG alone after a guard trip [s, [0, 60]]; default 1.0.
-        competence_rate: share of a probe's score taken into competence [-, (0, 1]]; default 0.2.
+        competence_rate: share of a probe's score taken into competence [-, (0, 1]]; default 0.25.
         fall_cost: competence lost per fall [-, [0, 1]]; default 0.3.
-        speed_zero: speed / CPG speed that scores 0 [-, [0, 1)]; default 0.5.
+        speed_zero: speed / CPG speed that scores 0 [-, [0, 1)]; default 0.6.
         speed_full: speed / CPG speed that scores fully [-, (speed_zero, 2]]; default 1.0.
     """
 
     interval_s: float = param(4.0, "s", 0.1, 1e4, "time at w between probes")
     hold_start_s: float = param(1.0, "s", 0.0, 60.0, "probe hold at competence 0", open_low=True)
     hold_end_s: float = param(3.0, "s", 0.0, 60.0, "probe hold at competence 1", open_low=True)
-    ramp_s: float = param(0.2, "s", 0.0, 5.0, "ramp into and out of a probe")
+    ramp_s: float = param(1.0, "s", 0.0, 5.0, "ramp into and out of a probe")
     settle_s: float = param(0.3, "s", 0.0, 60.0, "unscored start of the hold")
-    depth_start: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at competence 0", open_low=True)
-    depth_end: float = param(0.8, "-", 0.0, 1.0, "probe depth below w at competence 1", open_low=True)
-    min_weight: float = param(0.1, "-", 0.0, 1.0, "lowest CPG weight in a probe")
+    depth_start: float = param(0.4, "-", 0.0, 1.0, "probe depth below w at competence 0", open_low=True)
+    depth_end: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at competence 1", open_low=True)
+    min_weight: float = param(0.3, "-", 0.0, 1.0, "lowest CPG weight in a probe")
     recovery_s: float = param(1.0, "s", 0.0, 60.0, "CPG alone after a trip")
-    competence_rate: float = param(0.2, "-", 0.0, 1.0, "share of a probe's score taken", open_low=True)
+    competence_rate: float = param(0.25, "-", 0.0, 1.0, "share of a probe's score taken", open_low=True)
     fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
-    speed_zero: float = param(0.5, "-", 0.0, 1.0, "speed fraction scoring 0")
+    speed_zero: float = param(0.6, "-", 0.0, 1.0, "speed fraction scoring 0")
     speed_full: float = param(1.0, "-", 0.0, 2.0, "speed fraction scoring 1", open_low=True)
 
     def __post_init__(self) -> None:
@@ -136,8 +144,8 @@ class ProbeGate:
         cpg_weight: w, the gate's weight between probes.
         blend_weight: the CPG's weight in the blend this step (w, lower in a probe, 1 after a trip).
         phase: one of :data:`PHASES`.
-        probes, failed, trips, probe_falls: probes begun, probes the guard ended, guard trips
-            (in probes and between them), falls during a probe or its recovery.
+        probes, failed, trips, probe_falls: probes begun, probes the guard failed (ramping in or
+            holding), guard trips (all), falls during a probe or the recovery from a trip in one.
         last_trip: the last trip's reason (:data:`~spinalcpg.gating.guard.TRIPS`), or None.
         last_score: the last probe's score (0 for a failed one).
     """
@@ -199,7 +207,7 @@ class ProbeGate:
     def fall(self) -> None:
         """Register a fall at once: competence pays ``fall_cost``; a fall in a probe or its recovery is counted."""
         self.falls += 1
-        if self.phase in ("in", "hold", "out") or (self.phase == "recover" and self._from_probe):
+        if self.phase in PROBING or (self.phase == "recover" and self._from_probe):
             self.probe_falls += 1
         self.competence = max(0.0, self.competence - self.config.fall_cost)
         self.windows.fall()
@@ -207,11 +215,12 @@ class ProbeGate:
     def _trip(self, reason: str) -> None:
         self.trips += 1
         self.last_trip = reason
-        self._from_probe = self.phase in ("in", "hold", "out")
-        if self._from_probe:
+        self._from_probe = self.phase in PROBING
+        if self.phase in ("in", "hold"):
             self.failed += 1
             self.last_score = 0.0
-        self._fold(0.0)
+        if self.phase != "out":  # a probe ramping out was scored at its hold's end
+            self._fold(0.0)
         self._enter("recover")
 
     def _start_probe(self) -> None:
@@ -268,10 +277,10 @@ class ProbeGate:
             cpg_command: the CPG's command this step.
             actor_command: the actor's (checked) command this step.
         """
-        trip = self.guard.check(state, speed)
+        trip = self.guard.check(state, speed, self.phase in ("in", "hold"))
         if trip is not None and self.phase != "recover" and self.blend_weight < 1.0:
             self._trip(trip)
-        if self.phase == "hold" and self._k >= self._settle:
+        if self.phase == "hold" and self._k >= self._settle:  # score the state the probe's weight made
             self._speed_sum += speed
             self._upright_sum += upright_score(state.up_z)
             self._scored += 1
@@ -294,7 +303,7 @@ class ProbeGate:
         """The gate's state, for the Gymnasium environments' ``info``."""
         return {"gate": "probe", "competence": self.competence, "cpg_weight": self.cpg_weight,
                 "blend_weight": self.blend_weight,
-                "probe": {"phase": self.phase, "weight": self.probe_weight if self.phase in ("in", "hold", "out")
+                "probe": {"phase": self.phase, "weight": self.probe_weight if self.phase in PROBING
                           else None, "probes": self.probes, "failed": self.failed, "trips": self.trips,
                           "last_trip": self.last_trip, "last_score": self.last_score,
                           "probe_falls": self.probe_falls}}

@@ -37,9 +37,9 @@ from spinalcpg.actors.gait import GaitActor
 from spinalcpg.actors.simple import CPGCopyActor, RandomActor, ZeroActor
 from spinalcpg.actors.snn import SpikingActor
 from spinalcpg.atomic import save_figure
+from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord
-from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.gating.competence import CompetenceEstimator
 from spinalcpg.gating.probe import ProbeGate
 from spinalcpg.presets import build, make_cpg, resolve_config
@@ -52,6 +52,8 @@ from spinalcpg.sim.rollout import run_rollout
 ACTORS: tuple[str, ...] = ("snn", "zero", "random", "cpg-copy")
 #: ``"gait:FILE"``: a second CPG running the config in FILE as the actor.
 GAIT_PREFIX = "gait:"
+#: Its rhythm: entrained this fraction of a cycle behind the CPG's (see :mod:`spinalcpg.actors.gait`).
+GAIT_LAG = 0.25
 #: The competence rules (``gate``): guarded probes, or agreement with the command sent.
 GATES: tuple[str, ...] = ("probe", "agreement")
 #: The final span the figures cover, at most (control steps).
@@ -84,7 +86,8 @@ def make_actor(name: str, n_commands: int, control_dt: float, seed: int = 0, bod
 
 def gait_actor(path: str, body: MujocoBody) -> GaitActor:
     """A :class:`GaitActor` running the config file at ``path`` on ``body``, steered by a
-    heading controller of its own; its command is rescaled from the joint scales of the
+    heading controller of its own, entrained :data:`GAIT_LAG` of a cycle behind the CPG's
+    rhythm; its command is rescaled from the joint scales of the
     file's ``metadata.body_profile`` (where it has them, on a body that has them) to the body's."""
     if not path:
         raise ValueError(f"actor {GAIT_PREFIX}FILE needs a config file, got {GAIT_PREFIX!r}")
@@ -94,7 +97,8 @@ def gait_actor(path: str, body: MujocoBody) -> GaitActor:
     theirs = (meta.get("body_profile") or {}).get("joint_scale")
     if own is not None and theirs is not None and body.layout == "joints":
         scale = np.tile(np.asarray(theirs, dtype=float) / np.asarray(own, dtype=float), 4)
-    return GaitActor(make_cpg(body, config), body.control_dt, body.layout == "tendons", scale, HeadingController())
+    return GaitActor(make_cpg(body, config), body.control_dt, body.layout == "tendons", scale, HeadingController(),
+                     GAIT_LAG)
 
 
 def make_gate(name: str, reference_speed_mps: float, body: MujocoBody):

@@ -1,0 +1,137 @@
+"""The probe gate's figures (issue #14): who takes over when competence is earned by walking.
+
+On the Go2 with the hand-tuned trot (what ``spinalcpg learn`` runs), each case is one
+:func:`~spinalcpg.learning.run.run_learning` per seed; the figures it checks:
+
+* ``zero``, ``random`` (50k steps): w >= 0.85 throughout, 0 falls;
+* ``cpg-copy`` (20k steps): w at its floor (within 0.005 of 0.4) by the end, 0 falls;
+* ``gait`` (50k steps; the actor a second CPG running the evolved trot ``go2_trot.json``):
+  w <= 0.45 with the probe gate, while the agreement rule keeps w >= 0.85 (both are run);
+* ``snn`` (150k steps): w <= 0.45, >= 90 % of the CPG-only speed over the last 50k steps, 0 falls;
+* every case: no fall in a probe or its recovery.
+
+Prints one line per run and the verdict per case; writes OUT_CASE.json (every run, with
+its curve data) and the curves of every run as docs-style PNG ``OUT_CASE.png``.
+
+    python benchmarks/bench_probe_gate.py --case zero --seeds 0 1 2 --out docs/images/probe
+"""
+
+from __future__ import annotations
+
+import argparse
+from importlib import resources
+
+import numpy as np
+
+from spinalcpg.atomic import save_figure
+from spinalcpg.cli.common import write_json
+from spinalcpg.learning.run import GAIT_PREFIX, run_learning
+from spinalcpg.presets import maneuvering_variant
+
+GAIT_ACTOR = GAIT_PREFIX + str(resources.files("spinalcpg.presets") / "data" / "go2_trot.json")
+#: case -> (actor, steps, gates)
+CASES: dict[str, tuple[str, int, tuple[str, ...]]] = {
+    "zero": ("zero", 50_000, ("probe",)),
+    "random": ("random", 50_000, ("probe",)),
+    "cpg-copy": ("cpg-copy", 20_000, ("probe",)),
+    "gait": (GAIT_ACTOR, 50_000, ("probe", "agreement")),
+    "snn": ("snn", 150_000, ("probe",)),
+}
+UNEARNED_WEIGHT = 0.85
+TAKEN_OVER_WEIGHT = 0.45
+FLOOR_TOLERANCE = 0.005
+MIN_SPEED_FRACTION = 0.9
+
+
+def verdict(case: str, gate: str, r) -> tuple[bool, str]:
+    """Whether run ``r`` of ``case`` under ``gate`` meets its figure, and the line that says so."""
+    lowest = min(h.cpg_weight for h in r.history)
+    first = r.first_step_at_or_below(TAKEN_OVER_WEIGHT)
+    safe = r.falls == 0 and r.probe_falls == 0
+    if case in ("zero", "random"):
+        ok, want = lowest >= UNEARNED_WEIGHT and safe, f"w >= {UNEARNED_WEIGHT} throughout, 0 falls"
+    elif case == "cpg-copy":
+        ok, want = r.final_cpg_weight <= 0.4 + FLOOR_TOLERANCE and safe, "w at the floor, 0 falls"
+    elif case == "gait" and gate == "agreement":
+        ok, want = lowest >= UNEARNED_WEIGHT, f"w >= {UNEARNED_WEIGHT} throughout (agreement rule)"
+    elif case == "gait":
+        ok, want = first is not None and r.probe_falls == 0, f"w <= {TAKEN_OVER_WEIGHT}, no probe falls"
+    else:
+        ok = (first is not None and r.final_cpg_weight <= TAKEN_OVER_WEIGHT
+              and r.final_speed_fraction >= MIN_SPEED_FRACTION and safe)
+        want = f"w <= {TAKEN_OVER_WEIGHT}, >= {100 * MIN_SPEED_FRACTION:.0f} % speed, 0 falls"
+    line = (f"{case:>8s} {gate:>9s} seed {r.seed}: lowest w {lowest:.3f}, final w {r.final_cpg_weight:.3f}, "
+            f"competence {r.final_competence:.3f}, w <= {TAKEN_OVER_WEIGHT} first at "
+            f"{first if first is not None else 'never'}, final speed {r.final_speed_mps:.3f} m/s "
+            f"({100 * r.final_speed_fraction:.1f} % of {r.cpg_speed_mps:.3f}), falls {r.falls}, probes {r.probes} "
+            f"({r.failed_probes} ended by the guard), trips {r.trips}, probe falls {r.probe_falls}, "
+            f"wall {r.wall_s:.0f} s  [{want}: {'PASS' if ok else 'FAIL'}]")
+    return ok, line
+
+
+def plot_runs(runs, path: str, title: str) -> None:
+    """w, the lowest blend weight, competence and the speed's 10 s mean of every run against steps."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(10, 6.5), sharex=True)
+    for i, (gate, r) in enumerate(runs):
+        steps = np.array([h.step for h in r.history])
+        colour = f"C{i % 10}"
+        label = f"{gate}, seed {r.seed}"
+        top.plot(steps, [h.cpg_weight for h in r.history], color=colour, lw=1.4, label=f"w ({label})")
+        top.plot(steps, [h.competence for h in r.history], color=colour, lw=0.8, ls="--")
+        if r.probes:
+            top.plot(steps, [h.blend_min for h in r.history], color=colour, lw=0.4, alpha=0.35)
+        speed = np.array([h.speed_mps for h in r.history])
+        span = min(10, len(speed))
+        bottom.plot(steps[span - 1:], np.convolve(speed, np.ones(span) / span, mode="valid"), color=colour,
+                    lw=1.0, label=f"{label}: {r.probes} probes, {r.trips} trips, {r.falls} falls")
+        bottom.axhline(r.cpg_speed_mps, color=colour, ls=":", lw=0.8)
+    top.axhline(TAKEN_OVER_WEIGHT, color="grey", ls=":", lw=1)
+    top.axhline(UNEARNED_WEIGHT, color="grey", ls=":", lw=1)
+    top.set_ylim(-0.02, 1.02)
+    top.set_ylabel("w (solid), competence (dashed),\nlowest blend weight per s (faint)", fontsize=8)
+    top.legend(loc="lower left", fontsize=7)
+    bottom.set_ylabel("forward speed, 10 s mean (m/s);\ndotted: CPG only", fontsize=8)
+    bottom.set_xlabel("control step (10 ms)")
+    bottom.legend(loc="lower right", fontsize=7)
+    fig.suptitle(title)
+    fig.tight_layout()
+    save_figure(fig, path, dpi=110)
+    plt.close(fig)
+
+
+def main() -> int:
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--case", required=True, choices=sorted(CASES))
+    p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
+    p.add_argument("--steps", type=int, default=None, help="override the case's steps")
+    p.add_argument("--out", default="probe", help="output prefix: OUT_CASE.png and OUT_CASE.json")
+    args = p.parse_args()
+    actor, steps, gates = CASES[args.case]
+    steps = args.steps or steps
+    variant = maneuvering_variant("go2")
+    runs, lines, passed = [], [], True
+    for gate in gates:
+        for seed in args.seeds:
+            r = run_learning("go2", actor, steps, seed, gate=gate, variant=variant)
+            ok, line = verdict(args.case, gate, r)
+            print(line, flush=True)
+            runs.append((gate, r))
+            lines.append(line)
+            passed &= ok
+    name = "the evolved trot (go2_trot.json) as the actor" if args.case == "gait" else f"{args.case} actor"
+    plot_runs(runs, f"{args.out}_{args.case}.png",
+              f"Go2, hand-tuned trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
+    write_json(f"{args.out}_{args.case}.json",
+               {"case": args.case, "lines": lines, "runs": [{"gate": g, **r.to_dict()} for g, r in runs]})
+    print(f"{args.case}: {'PASS' if passed else 'FAIL'}; curves {args.out}_{args.case}.png, "
+          f"data {args.out}_{args.case}.json")
+    return 0 if passed else 1
+
+
+if __name__ == "__main__":
+    raise SystemExit(main())
