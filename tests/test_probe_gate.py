@@ -80,6 +80,18 @@ def test_a_trip_returns_control_to_the_cpg_within_one_step(reason, when):
     assert all(row[0] == 1.0 for row in log[trip_at:trip_at + 50])  # held for the recovery
 
 
+def test_a_slow_probe_ends_at_once_and_ramps_back():
+    gate = ProbeGate(V_CPG, DT, HEIGHT)
+    log = _walk(gate, -0.2, 9.0)  # an actor that brakes: its probe (at 4 s) slows the plant below half speed
+    trip = next(k for k, row in enumerate(log) if row[2])
+    assert gate.last_trip == "slow" and gate.failed == 1 and gate.competence == 0.0
+    assert log[trip - 1][1] in ("in", "hold") and log[trip][1] == "out"
+    blend = np.array([row[0] for row in log[trip - 1:]])
+    ramp = int(round(gate.config.ramp_s / DT))
+    assert np.all(np.diff(blend[:ramp + 1]) > 0)  # rising from the step after the slow state
+    assert blend[ramp] == pytest.approx(gate.cpg_weight) and log[trip + ramp][1] == "wait"
+
+
 def test_a_zero_actor_earns_nothing_and_w_stays_up():
     gate = _fast_gate()
     log = _walk(gate, 0.0, 60.0)

@@ -21,10 +21,14 @@ goes from 0.9 to 0.5 for 1 s; at competence 1, from 0.4 to 0.3 for 3 s.
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
 holds part of the control: tilt, sink and spin in probes and between them, slow while
-a probe ramps in and holds. A trip sets the blend weight to 1, the CPG alone, from the
-same control step, holds it ``recovery_s`` and ramps back to ``w`` in ``ramp_s``. A
-trip ramping in or holding fails the probe (score 0); one between probes scores 0 too;
-one while the probe ramps out (already scored) only hands control back.
+a probe ramps in and holds. A tilt, sink or spin trip sets the blend weight to 1, the
+CPG alone, from the same control step, holds it ``recovery_s`` and ramps back to ``w``
+in ``ramp_s``. A slow trip is no danger: the probe ends at once and its blend weight
+ramps back up to ``w`` from the next step, in ``ramp_s`` (a jump to the CPG alone from
+an actor out of step with it is what threw the trunk: on the Go2 the evolved trot a
+quarter cycle behind the hand-tuned one fell 0.7 s after such a jump, 3-4 times in 50k
+steps). A trip ramping in or holding fails the probe (score 0); one between probes
+scores 0 too; one while the probe ramps out (already scored) only hands control back.
 
 **Competence** is the actor's score in its probes, against the CPG's own
 forward speed on the same robot, seed and heading control (``reference_speed_mps``,
@@ -221,7 +225,11 @@ class ProbeGate:
             self.last_score = 0.0
         if self.phase != "out":  # a probe ramping out was scored at its hold's end
             self._fold(0.0)
-        self._enter("recover")
+        if reason == "slow":  # no danger: the probe ends and ramps back from where it is
+            self.probe_weight = self.blend_weight
+            self._enter("out")
+        else:
+            self._enter("recover")
 
     def _start_probe(self) -> None:
         c, w = self.competence, self.gate.weight
