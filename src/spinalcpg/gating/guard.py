@@ -16,7 +16,9 @@ While an actor holds part of the control (the blend weight of the CPG below 1),
 On a tilt, sink or spin trip the gate (:mod:`spinalcpg.gating.probe`) blends at
 CPG weight 1 from the step the trip is reported on, so the command sent after the
 tripping state is the CPG's alone; on a slow trip it ends the probe and its CPG
-weight rises from that step, ramped back to the gate's w (see there why). All thresholds are well outside the Go2 trot's own excursions
+weight rises from that step, ramped back to the gate's w (see there why).
+
+All thresholds are well outside the Go2 trot's own excursions
 (hand-tuned trot, 10 s, seed 0: ``|roll|``, ``|pitch|`` <= 0.09 rad, roll-pitch
 rates <= 2.2 rad/s, ``|yaw rate|`` <= 1.0 rad/s, height >= 0.90 x standing) and
 well inside a fall (:mod:`spinalcpg.bodies.falls`: up_z < 0.3, about 1.27 rad of
