@@ -59,3 +59,16 @@ def test_protocol_runs_and_prints_the_reference(capsys):
     assert main(["protocol", "--seconds", "1", "--seeds", "2"]) == 0
     out = capsys.readouterr().out
     assert "40.73" in out and "45.15" in out
+
+
+def test_learn_runs_a_gait_actor_behind_either_gate(tmp_path, capsys):
+    out, png = tmp_path / "learn.json", tmp_path / "learn.png"
+    actor = "gait:src/spinalcpg/presets/data/go2_trot.json"
+    assert main(["learn", "--actor", actor, "--steps", "600", "--json", str(out), "--plot", str(png)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["gate"] == "probe" and doc["actor"] == actor and doc["steps"] == 600
+    assert {"probes", "trips", "probe_falls", "history"} <= set(doc) and png.stat().st_size > 0
+    assert "probes" in capsys.readouterr().out
+    assert main(["learn", "--actor", "zero", "--gate", "agreement", "--steps", "300"]) == 0
+    assert "agreement gate" in capsys.readouterr().out
+    assert main(["learn", "--actor", "gait:"]) == 2
