@@ -12,7 +12,7 @@ from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, reflex_names
 from spinalcpg.reflexes.load import LoadFeedback
-from spinalcpg.reflexes.posture import Posture
+from spinalcpg.reflexes.posture import Posture, PostureGains
 from spinalcpg.reflexes.righting import Righting
 from spinalcpg.reflexes.stumble import Stumble
 from spinalcpg.reflexes.support import Support
@@ -43,6 +43,25 @@ def _signals(**state) -> Signals:
 
 def _legs(command: np.ndarray, slot: int) -> np.ndarray:
     return command.reshape(4, 3)[:, slot]
+
+
+def test_an_adapting_posture_reflex_answers_a_tilt_but_lets_a_held_one_go():
+    reflex = Posture(_walker(), PostureGains(adapt_s=1.0))
+    corrections = []
+    for _ in range(400):  # 4 s held at 0.2 rad of pitch (a hill)
+        signals = _signals(pitch=0.2)
+        reflex(signals)
+        corrections.append(np.abs(signals.command).max())
+    assert corrections[0] > 0.1 and corrections[-1] == 0.0  # inside the deadband once adapted
+    reflex.reset()  # a reset forgets the reference
+    fresh = _signals(pitch=0.2)
+    reflex(fresh)
+    assert np.abs(fresh.command).max() == pytest.approx(corrections[0])
+    level = Posture(_walker())  # adapt_s 0: levels against gravity however long the tilt lasts
+    held = [_signals(pitch=0.2) for _ in range(400)]
+    for signals in held:
+        level(signals)
+    assert np.abs(held[-1].command).max() == pytest.approx(corrections[0], rel=0.05)
 
 
 def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():

@@ -6,16 +6,21 @@ reflex", Kimura, Fukuoka & Cohen 2007, lengthens the legs on the lower side).
 
 Formula, from the IMU's roll and pitch (rad) and their rates (rad/s), each step::
 
-    r = roll_gain x dead(roll) + rate_gain x roll_rate    (roll +: right side down)
-    p = pitch_gain x dead(pitch) + rate_gain x pitch_rate (pitch +: nose down)
+    r = roll_gain x dead(roll - roll_ref) + rate_gain x roll_rate    (roll +: right side down)
+    p = pitch_gain x dead(pitch - pitch_ref) + rate_gain x pitch_rate (pitch +: nose down)
     dead(a) = a - clip(a, -deadband, +deadband)          (the gait's own sway is left alone)
     length_i += side_i x r - fore_aft_i x p               (command units; + shortens)
     abd_i    += -side_i x abd_gain x r                    (+ away from the midline)
 
 with ``side`` +1 on the left legs, -1 on the right, ``fore_aft`` +1 front, -1
 rear: the legs of the sinking side and end lengthen, the others shorten, and
-the feet step toward the side the trunk falls to. On a slope the same law
-levels the trunk (front legs shorter uphill, longer downhill).
+the feet step toward the side the trunk falls to. The references are 0 (level
+against gravity) unless ``adapt_s`` > 0: then they follow the attitude through a
+first-order low-pass of time constant ``adapt_s`` (``ref += (attitude - ref) dt /
+adapt_s``), so the reflex answers a tilt but not a lasting one (the vestibular
+system adapts to a held tilt; on a hill the trunk's pitch is the ground's).
+Without it the law levels the trunk on a slope (front legs shorter uphill,
+longer downhill).
 
 Descending modulation: a turn's lean is wanted, not a disturbance, so the
 corrections are scaled by ``1 - steering_relief x |steering|`` (the drive's
@@ -48,6 +53,8 @@ class PostureGains:
         abd_gain: abduction per unit of the roll correction [-, [0, 3]]; default 0.5.
         limit: largest correction of any one command [-, [0, 1]]; default 0.4.
         steering_relief: how much the drive's steering turns the reflex down [-, [0, 1]]; default 1.
+        adapt_s: time constant of the attitude reference [s, [0, 30]]; default 0 (level against
+            gravity, no adaptation).
     """
 
     roll_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of roll")
@@ -57,6 +64,7 @@ class PostureGains:
     abd_gain: float = param(0.5, "-", 0.0, 3.0, "abduction per unit roll correction")
     limit: float = param(0.4, "-", 0.0, 1.0, "largest correction")
     steering_relief: float = param(1.0, "-", 0.0, 1.0, "reflex turned down per unit |steering|")
+    adapt_s: float = param(0.0, "s", 0.0, 30.0, "time constant of the attitude reference (0: none)")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -77,15 +85,24 @@ class Posture(Reflex):
         self._pitch_map[walker.slot(walker.length_slot)] = -LEG_FORE_AFT
         if walker.abd_slot is not None:
             self._roll_map[walker.slot(walker.abd_slot)] = -LEG_SIDE * gains.abd_gain
+        self._follow = min(walker.dt / gains.adapt_s, 1.0) if gains.adapt_s > 0.0 else 0.0
+        self._roll_ref = self._pitch_ref = 0.0
+
+    def reset(self) -> None:
+        self._roll_ref = self._pitch_ref = 0.0
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
+        if self._follow:
+            self._roll_ref += (s.roll - self._roll_ref) * self._follow
+            self._pitch_ref += (s.pitch - self._pitch_ref) * self._follow
         scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
         if scale <= 0.0:
             return
         w = s.angular_velocity
         db = g.deadband
-        r = g.roll_gain * (s.roll - min(max(s.roll, -db), db)) + g.rate_gain * float(w[0])
-        p = g.pitch_gain * (s.pitch - min(max(s.pitch, -db), db)) + g.rate_gain * float(w[1])
+        roll, pitch = s.roll - self._roll_ref, s.pitch - self._pitch_ref
+        r = g.roll_gain * (roll - min(max(roll, -db), db)) + g.rate_gain * float(w[0])
+        p = g.pitch_gain * (pitch - min(max(pitch, -db), db)) + g.rate_gain * float(w[1])
         delta = np.clip(scale * (r * self._roll_map + p * self._pitch_map), -g.limit, g.limit)
         signals.command = signals.command + delta
