@@ -123,16 +123,17 @@ def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) ->
     A genome whose decoded config or profile is invalid scores
     :data:`INVALID_SCORE` with metrics None on every rollout.
     """
+    runs = [(int(seed), c) for seed in seeds for c in task.conditions]
     try:
         config, profile = task.genome.decode(x)
-        bodies = [_make_body(task.robot, profile, c.scene(int(seed) % TERRAIN_LAYOUTS))
-                  for seed in seeds for c in task.conditions]
+        first = _make_body(task.robot, profile, _scene(*runs[0]))  # refuses a bad profile before any rollout
     except ValueError:
-        return [(INVALID_SCORE, None)] * (len(seeds) * len(task.conditions))
+        return [(INVALID_SCORE, None)] * len(runs)
+    cpg = SpinalCPG(first.n_commands, first.joints_per_leg, config)  # every rollout resets it
     out = []
-    runs = ((int(seed), c) for seed in seeds for c in task.conditions)
-    for body, (seed, conditions) in zip(bodies, runs, strict=True):
-        cpg = SpinalCPG(body.n_commands, body.joints_per_leg, config)
+    for k, (seed, conditions) in enumerate(runs):
+        # one body at a time: each holds its own copy of a scene model (tens of MB on a terrain)
+        body = first if k == 0 else _make_body(task.robot, profile, _scene(seed, conditions))
         result = run_walk(body, cpg, conditions, task.seconds, seed, perturbation=task.perturbation,
                           stop_on_fall=True, record=task.weights.gait > 0.0)
         metrics = result.to_dict()
@@ -166,6 +167,11 @@ def mean_metrics(runs: list[dict | None]) -> dict | None:
     out["lateral_drift_percent"] = 100.0 * out["lateral_drift_m"] / max(abs(out["distance_m"]), 1e-9)
     out["rollouts"] = len(runs)
     return out
+
+
+def _scene(seed: int, conditions: Conditions) -> Scene:
+    """The scene of one rollout: its terrain laid out as one of :data:`TERRAIN_LAYOUTS`, picked by ``seed``."""
+    return conditions.scene(seed % TERRAIN_LAYOUTS)
 
 
 def _make_body(robot: str, profile: dict, scene: Scene):

@@ -22,13 +22,11 @@ from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
 from spinalcpg.reflexes import make_reflexes, reflex_names
 from spinalcpg.reflexes.delay import MAX_DELAY_S
-from spinalcpg.scenes import Scene, parse_terrain
+from spinalcpg.scenes import TERRAINS, Scene, parse_terrain
 from spinalcpg.sim.disturbances import MAX_KICK_MPS, LateralKicks
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
 
-#: Terrain kinds of a condition spec (the rest are keyed options, see :func:`parse_conditions`).
-_TERRAINS = ("flat", "boxes", "rough", "slope", "stairs")
 #: Keyed options of a condition spec -> (Conditions field, converter).
 _OPTIONS = {"kick": ("kick_mps", float), "friction": ("friction", float), "payload": ("payload_kg", float),
             "delay": ("feedback_delay_s", float), "steering": ("steering", float)}
@@ -127,7 +125,7 @@ def parse_conditions(spec: str, reflexes: str | tuple[str, ...] = "default") -> 
     fields: dict = {"reflexes": reflexes}
     for part in spec.split("+"):
         key, _, value = part.partition(":")
-        if key in _TERRAINS:
+        if key in TERRAINS:
             if "terrain" in fields:
                 raise ValueError(f"condition spec {spec!r} names two terrains")
             fields["terrain"] = part
@@ -138,7 +136,7 @@ def parse_conditions(spec: str, reflexes: str | tuple[str, ...] = "default") -> 
             except ValueError:
                 raise ValueError(f"condition {key} needs a number, got {value!r} in {spec!r}") from None
         else:
-            raise ValueError(f"unknown condition {part!r} in {spec!r}: a terrain ({', '.join(_TERRAINS)}) "
+            raise ValueError(f"unknown condition {part!r} in {spec!r}: a terrain ({', '.join(TERRAINS)}) "
                              f"or one of {', '.join(k + ':VALUE' for k in _OPTIONS)}")
     return Conditions(**fields)
 
