@@ -32,12 +32,6 @@ JOINT_VELOCITY_SCALE = 10.0
 SPEED_SCALE = 2.0
 
 
-def forward_speed(state: BodyState, heading: float) -> float:
-    """Trunk velocity along ``heading`` (m/s); forward is the heading at reset (see conventions)."""
-    v = state.linear_velocity
-    return float(v[0] * np.cos(heading) + v[1] * np.sin(heading))
-
-
 @dataclass(frozen=True)
 class ActorObservation:
     """What an actor sees at one control step.

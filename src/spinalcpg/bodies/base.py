@@ -82,6 +82,12 @@ class BodyState:
     angular_velocity: np.ndarray = field(default_factory=lambda: np.zeros(3))
 
 
+def forward_speed(state: BodyState, heading: float) -> float:
+    """The trunk's velocity along ``heading`` (rad, counter-clockwise about +z) in m/s: along the
+    state's own yaw, its forward speed; along the heading at reset, its progress (see conventions)."""
+    vx, vy, _ = state.linear_velocity.tolist()
+    return vx * math.cos(heading) + vy * math.sin(heading)
+
 class MujocoBody:
     """Common MuJoCo plumbing of a body adapter.
 

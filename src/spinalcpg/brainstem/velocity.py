@@ -24,7 +24,7 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-from spinalcpg.bodies.base import BodyState
+from spinalcpg.bodies.base import BodyState, forward_speed
 from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.params import check_fields, check_number, param
@@ -115,8 +115,7 @@ class VelocityController:
         g = self.gains
         dt = 0.0 if self._last_time is None else max(state.time - self._last_time, 0.0)
         self._last_time = state.time
-        v = state.linear_velocity
-        forward = float(v[0] * math.cos(state.yaw) + v[1] * math.sin(state.yaw))
+        forward = forward_speed(state, state.yaw)
         yaw_rate = math.degrees(state.yaw_rate)
         alpha = 1.0 - math.exp(-dt / g.filter_s)
         if math.isfinite(forward) and math.isfinite(yaw_rate):  # a non-finite sense is skipped, never passed on

@@ -90,8 +90,8 @@ import gymnasium as gym
 import numpy as np
 from gymnasium import spaces
 
-from spinalcpg.actors.base import ActorObservation, forward_speed, observation_size
-from spinalcpg.bodies.base import BodyState
+from spinalcpg.actors.base import ActorObservation, observation_size
+from spinalcpg.bodies.base import BodyState, forward_speed
 from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command

@@ -18,8 +18,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spinalcpg.actors.base import Actor, ActorObservation, forward_speed
-from spinalcpg.bodies.base import BodyState, MujocoBody
+from spinalcpg.actors.base import Actor, ActorObservation
+from spinalcpg.bodies.base import BodyState, MujocoBody, forward_speed
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, walking_reward
 

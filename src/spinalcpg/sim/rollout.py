@@ -18,7 +18,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spinalcpg.bodies.base import BodyState, MujocoBody
+from spinalcpg.bodies.base import BodyState, MujocoBody, forward_speed
 from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
@@ -208,9 +208,7 @@ class _Recorder:
         self.time_s[k] = state.time
         self.position[k] = state.position
         self.yaw[k] = state.yaw
-        self.forward_speed[k] = (
-            state.linear_velocity[0] * np.cos(state.yaw) + state.linear_velocity[1] * np.sin(state.yaw)
-        )
+        self.forward_speed[k] = forward_speed(state, state.yaw)
         self.up_z[k] = state.up_z
         self.foot_contacts[k] = state.foot_contacts
         self.phases[k] = phases
