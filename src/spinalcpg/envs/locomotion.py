@@ -96,9 +96,9 @@ from spinalcpg.bodies.falls import is_fallen
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
 from spinalcpg.cpg.drive import Drive
-from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, ActorGate, check_command
+from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActionGate, check_command
 from spinalcpg.gating.competence import CompetenceEstimator, walking_reward
-from spinalcpg.gating.probe import ProbeGate
+from spinalcpg.gating.rules import GATES, make_gate
 from spinalcpg.presets import build, velocity_map
 from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.loop import ControlLoop, Stage, standard_stages
@@ -149,13 +149,14 @@ class SpinalCPGEnv(gym.Env):
         self.perturbation = float(perturbation)
         self.upright_weight = _non_negative("upright_weight", upright_weight)
         self.fall_penalty = _non_negative("fall_penalty", fall_penalty)
-        if gate not in ("probe", "agreement"):
-            raise ValueError(f"gate must be 'probe' or 'agreement', got {gate!r}")
+        if gate not in GATES:  # before the CPG-only run below
+            raise ValueError(f"gate must be one of {list(GATES)}, got {gate!r}")
         if target_speed_mps is None:
-            target_speed_mps = TARGET_SPEED_FRACTION * cpg_only_speed(self.body, self.cpg, 0, self.perturbation)
-        estimator = CompetenceEstimator(target_speed_mps, self.body.control_dt)  # checks target_speed_mps
-        self.gate = (ProbeGate(target_speed_mps / TARGET_SPEED_FRACTION, self.body.control_dt,
-                               self.body.standing_height) if gate == "probe" else ActorGate(estimator))
+            reference_speed_mps = cpg_only_speed(self.body, self.cpg, 0, self.perturbation)
+        else:
+            CompetenceEstimator(target_speed_mps, self.body.control_dt)  # refuses a bad target_speed_mps, naming it
+            reference_speed_mps = target_speed_mps / TARGET_SPEED_FRACTION
+        self.gate = make_gate(gate, reference_speed_mps, self.body)
         self.target_speed_mps = self.gate.target_speed_mps
         self._action_gate = ActionGate(self.gate)
         self._brainstem = _Brainstem()

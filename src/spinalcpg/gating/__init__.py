@@ -5,6 +5,7 @@
 * :mod:`~spinalcpg.gating.probe`: competence earned in guarded probes of control (the ``probe`` rule).
 * :mod:`~spinalcpg.gating.guard`: the guard that hands control back to the CPG.
 * :mod:`~spinalcpg.gating.actor_gate`: an actor behind the gate, as the loop's motor stage.
+* :mod:`~spinalcpg.gating.rules`: the rules by name (``probe``, ``agreement``).
 """
 
 from spinalcpg.gating.gate import CompetenceGate

@@ -39,9 +39,10 @@ from spinalcpg.actors.snn import SpikingActor
 from spinalcpg.atomic import save_figure
 from spinalcpg.bodies.base import MujocoBody
 from spinalcpg.brainstem.heading import HeadingController
-from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, ActorGate, GatedMotor, WindowRecord
+from spinalcpg.gating.actor_gate import GatedMotor, WindowRecord
 from spinalcpg.gating.competence import CompetenceEstimator
 from spinalcpg.gating.probe import ProbeGate
+from spinalcpg.gating.rules import GATES, make_gate
 from spinalcpg.presets import build, make_cpg, resolve_config
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.calibration import cpg_only_speed
@@ -54,8 +55,6 @@ ACTORS: tuple[str, ...] = ("snn", "zero", "random", "cpg-copy")
 GAIT_PREFIX = "gait:"
 #: Its rhythm: entrained this fraction of a cycle behind the CPG's (see :mod:`spinalcpg.actors.gait`).
 GAIT_LAG = 0.25
-#: The competence rules (``gate``): guarded probes, or agreement with the command sent.
-GATES: tuple[str, ...] = ("probe", "agreement")
 #: The final span the figures cover, at most (control steps).
 FINAL_STEPS = 50_000
 #: Windows (1 s) in the curve's trailing speed mean.
@@ -99,16 +98,6 @@ def gait_actor(path: str, body: MujocoBody) -> GaitActor:
         scale = np.tile(np.asarray(theirs, dtype=float) / np.asarray(own, dtype=float), 4)
     return GaitActor(make_cpg(body, config), body.control_dt, body.layout == "tendons", scale, HeadingController(),
                      GAIT_LAG)
-
-
-def make_gate(name: str, reference_speed_mps: float, body: MujocoBody):
-    """The competence rule ``name`` (one of :data:`GATES`) for ``body``, against the CPG's
-    own speed ``reference_speed_mps`` (m/s); ValueError for another name."""
-    if name == "probe":
-        return ProbeGate(reference_speed_mps, body.control_dt, body.standing_height)
-    if name == "agreement":
-        return ActorGate(CompetenceEstimator(TARGET_SPEED_FRACTION * reference_speed_mps, body.control_dt))
-    raise ValueError(f"gate must be one of {list(GATES)}, got {name!r}")
 
 
 @dataclass
