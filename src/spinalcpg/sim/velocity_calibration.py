@@ -115,7 +115,7 @@ def calibrate_velocity(body: MujocoBody, cpg: SpinalCPG, settings: CalibrationSe
     for i, f in enumerate(freqs):
         for j, a in enumerate(amps):
             runs = rollouts(HeadingController(amp_scale=float(a), freq_scale=float(f)))
-            speed[i, j] = np.mean([_settled_speed(r.trace, settings.settle_s) for r in runs])
+            speed[i, j] = np.mean([steady_turn(r.trace, settings.settle_s)[1] for r in runs])
             fell[i, j] = any(r.falls for r in runs)
             costs = [r.cost_of_transport for r in runs if r.cost_of_transport is not None]
             cost[i, j] = np.mean(costs) if costs else np.inf
@@ -169,12 +169,6 @@ def machine_description() -> str:
     except OSError:
         pass
     return f"{model}, {os.cpu_count()} cores, {platform.system()} {platform.release()}"
-
-
-def _settled_speed(trace, settle_s: float) -> float:
-    """Mean trunk velocity along its heading (m/s) after ``settle_s``."""
-    keep = trace.time_s > settle_s
-    return float(trace.forward_speed[keep].mean())
 
 
 def _increasing(name: str, values: Sequence[float], low: float, high: float) -> np.ndarray:
