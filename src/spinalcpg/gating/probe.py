@@ -168,6 +168,7 @@ class ProbeGate:
         self.control_dt = float(control_dt)
         self._ramp = _steps(config.ramp_s, control_dt)
         self._settle = _steps(config.settle_s, control_dt)
+        self._recovery = _steps(config.recovery_s, control_dt)
         self.history: list[WindowRecord] = []
         self.reset()
 
@@ -261,7 +262,7 @@ class ProbeGate:
             if k + 1 >= ramp:
                 self._enter("wait")
             return w if ramp == 0 else self.probe_weight + (w - self.probe_weight) * (k + 1) / ramp
-        recovery = _steps(self.config.recovery_s, self.control_dt)  # "recover"
+        recovery = self._recovery  # "recover"
         if k < recovery:
             return 1.0
         if k + 1 >= recovery + ramp:
