@@ -294,6 +294,13 @@ class MujocoBody:
         return np.array((max(-z_1, 1e-9) if found_1 else 0.0, max(-z_2, 1e-9) if found_2 else 0.0,
                          max(-z_3, 1e-9) if found_3 else 0.0, max(-z_4, 1e-9) if found_4 else 0.0))
 
+    def joint_axes(self) -> np.ndarray:
+        """``(len(state_joints), 3)``: each reported joint's axis in the trunk's frame at the current pose
+        (unit vectors; the body's kinematics, as a robot's model gives it, not a measurement)."""
+        m, d = self.model, self.data
+        ids = [_name_to_id(m, mujoco.mjtObj.mjOBJ_JOINT, j) for j in self.state_joints]
+        return d.xaxis[ids] @ d.xmat[self._trunk_id].reshape(3, 3)
+
     def other_ground_contact(self) -> bool:
         """Whether any robot geom other than a foot (a shin, a knee, the trunk) touches the ground now."""
         floor, feet = self._floor_geoms, self._foot_leg

@@ -8,6 +8,7 @@ name            what                                                          ac
 ``stumble``     flexor reflex: a swing foot that meets resistance lifts       both
 ``righting``    on its side or back: a roll-over program                      command
 ``support``     load and slope adaptation: longer legs, lean, stance push     command
+``sway``        semicircular canals: roll rate -> abduction, leg length       command
 =============== ============================================================ ==========
 
 Adding a reflex is one module here and one entry in :data:`REFLEXES`.
@@ -25,9 +26,10 @@ from spinalcpg.reflexes.posture import Posture
 from spinalcpg.reflexes.righting import Righting
 from spinalcpg.reflexes.stumble import Stumble
 from spinalcpg.reflexes.support import Support
+from spinalcpg.reflexes.sway import Sway
 
 #: Reflex name -> class, in the order they run after the CPG.
-REFLEXES: dict[str, type[Reflex]] = {cls.name: cls for cls in (LoadFeedback, Stumble, Posture, Support, Righting)}
+REFLEXES: dict[str, type[Reflex]] = {cls.name: cls for cls in (LoadFeedback, Stumble, Posture, Sway, Support, Righting)}
 #: The reflexes on by default (``--reflexes default``): those that helped somewhere without costing
 #: flat speed or turning on the shipped trots (``spinalcpg robustness --ablation``; README, "Reflexes").
 DEFAULT_REFLEXES: tuple[str, ...] = ("posture",)

@@ -47,6 +47,10 @@ class Walker:
         abd_slot: slot index, or None (no abduction channel).
         weight_n: the robot's weight (N).
         cpg: the CPG (its phases and duty factor).
+        height_m: the trunk's standing height above the feet (m).
+        abd_roll_axis: per leg (FL, FR, RL, RR), the component along the trunk's forward (+x, roll)
+            axis of the abduction joint's axis (1 for a hinge about +x), or None where the abduction
+            channel is not one joint per leg (no abduction, tendons); leg odometry reads it.
     """
 
     dt: float
@@ -57,18 +61,24 @@ class Walker:
     abd_slot: int | None
     weight_n: float
     cpg: SpinalCPG
+    height_m: float = 0.3
+    abd_roll_axis: np.ndarray | None = None
 
     @classmethod
     def of(cls, body: MujocoBody, cpg: SpinalCPG) -> Walker:
         """The walker facts of ``body`` driven by ``cpg``."""
+        per_leg = body.n_commands // N_LEGS
+        axis = None
         if body.layout == "tendons":  # [yaw, lift, extend]
             length, swing, abd = 1, 2, 0
         else:
             names = joint_names(body.joints_per_leg)
             length, swing = names.index("knee"), names.index("hip")
             abd = names.index("abd") if "abd" in names else None
-        per_leg = body.n_commands // N_LEGS
-        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg)
+            if abd is not None:  # joint layout: the reported joints are the commanded ones, in order
+                axis = body.joint_axes()[np.arange(N_LEGS) * per_leg + abd, 0]
+        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg,
+                   body.standing_height, axis)
 
     def slot(self, slot: int) -> np.ndarray:
         """Command indices of ``slot`` on the four legs (FL, FR, RL, RR)."""

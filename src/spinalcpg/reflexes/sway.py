@@ -1,0 +1,136 @@
+"""The sway reflex: a sideways push, sensed as a fast roll, answered through the hips and the leg lengths.
+
+Biology: the semicircular canals sense the trunk's angular velocity and drive
+fast vestibulospinal reflexes in the limbs (Wilson & Peterson 1981, Physiol Rev
+61:1-46: the canals' dynamic responses, beside the otoliths' static ones); cats
+pushed sideways answer within 50-100 ms with the limbs' abductors, adductors
+and extensors, loading the limbs of the side the trunk moves toward (Macpherson
+1988, J Neurophysiol 60:204-217). The :mod:`~spinalcpg.reflexes.posture` reflex
+answers the tilt; this one answers a push, at once and strongly, then lets go.
+
+Senses: the IMU's roll rate ``w`` (rad/s, + while the right side goes down), the
+foot contacts, the abduction joints' velocities ``qd_i`` (rad/s) and the CPG's
+phases. Leg odometry estimates the trunk's lateral velocity (m/s, + left): a
+stance foot stands still, so the trunk moves sideways at minus its foot's
+velocity relative to it, which for a leg of height ``h`` (the standing height, m)
+hanging from an abduction hinge along the trunk's roll axis is ``h x (qd_i + w)``::
+
+    v = -h x (mean over the legs in contact of axis_i x qd_i  +  w)
+
+(``axis_i``: the hinge's component along the roll axis, :attr:`Walker.abd_roll_axis`;
+without such hinges, e.g. tendons, the sum is ``w`` alone, the trunk rocking on
+rigid legs; with no foot down ``v`` keeps its last value).
+
+It switches on when ``|w|`` reaches ``trigger`` (a push: the gait's own roll
+stays below it) and stays on for ``hold_s`` after the last such step. While on,
+each step, on every leg ``i`` (``side_i`` +1 left, -1 right; ``clip`` to
+``+-limit``)::
+
+    abd_i    += side_i x clip(abd_gain x w)                            (+ away from the midline)
+    length_i += side_i x clip(stance_gain x w)                         in stance (+ shortens)
+    length_i += side_i x clip(swing_gain x w + lift_gain x v)          in swing
+
+While the trunk rolls to the left (``w`` < 0, after a push to the left) every
+foot is moved to the right of the trunk: a stance foot cannot move, so its hip
+rolls the trunk back (ab/adduction against the roll); the stance legs of the
+sinking side extend and those of the rising side shorten; and the swing feet
+of the side the trunk moves toward are lifted (``v`` > 0 shortens the left swing
+legs), so they do not catch the ground early. Measured on the Go2 (README,
+"Reflexes"): without it a 1.5 m/s kick lands the diagonal pair sideways, sets the
+trunk rolling at 3 rad/s toward the kick, and the swing foot of that side hits
+the ground: the robot vaults over it, side and nose down, within 0.4 s.
+
+Gains were tuned (CMA-ES, seeds 0-4 and 9 of the default Go2 trot and 0-1 of the
+robust one under 1.5 m/s kicks, then checked on seeds 10-19); the reflex acts on
+any robot (only the lengths where a leg has no abduction channel).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from spinalcpg.conventions import LEG_SIDE, N_LEGS
+from spinalcpg.params import check_fields, param
+from spinalcpg.reflexes.base import Reflex, Walker
+
+
+@dataclass(frozen=True)
+class SwayGains:
+    """Trigger, hold and gains of the sway reflex (command units per rad/s of roll rate, or per m/s).
+
+    Attributes:
+        trigger: the roll rate that switches it on [rad/s, (0, 10]]; default 1.4 (the evolved
+            Go2 trot's own roll rate stays below 1.3 on flat ground).
+        hold_s: how long it stays on after the last step at or above the trigger [s, [0, 10]]; default 1.
+        abd_gain: abduction per rad/s of roll rate, every leg [s/rad, [0, 3]]; default 1.2.
+        stance_gain: leg-length change per rad/s of roll rate, stance legs [s/rad, [0, 3]]; default 1.9.
+        swing_gain: the same, swing legs [s/rad, [0, 3]]; default 0.35.
+        lift_gain: swing leg-length change per m/s of lateral velocity [s/m, [0, 5]]; default 1.5.
+        limit: largest correction of any one command [-, [0, 1]]; default 1.
+    """
+
+    trigger: float = param(1.4, "rad/s", 0.0, 10.0, "roll rate that switches it on", open_low=True)
+    hold_s: float = param(1.0, "s", 0.0, 10.0, "time on after the last trigger")
+    abd_gain: float = param(1.2, "s/rad", 0.0, 3.0, "abduction per rad/s of roll rate")
+    stance_gain: float = param(1.9, "s/rad", 0.0, 3.0, "stance leg length per rad/s of roll rate")
+    swing_gain: float = param(0.35, "s/rad", 0.0, 3.0, "swing leg length per rad/s of roll rate")
+    lift_gain: float = param(1.5, "s/m", 0.0, 5.0, "swing leg length per m/s of lateral velocity")
+    limit: float = param(1.0, "-", 0.0, 1.0, "largest correction")
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+
+class Sway(Reflex):
+    """Push recovery from the roll rate and leg odometry (see the module doc)."""
+
+    name = "sway"
+
+    def __init__(self, walker: Walker, gains: SwayGains = SwayGains()) -> None:  # noqa: B008 -- frozen
+        self.walker, self.gains = walker, gains
+        per_leg = walker.per_leg
+        self._length = [leg * per_leg + walker.length_slot for leg in range(N_LEGS)]
+        self._abd = None if walker.abd_slot is None else [leg * per_leg + walker.abd_slot for leg in range(N_LEGS)]
+        axis = walker.abd_roll_axis
+        self._axis = None if axis is None or self._abd is None else [float(a) for a in axis]
+        self._side = LEG_SIDE.tolist()
+        self.reset()
+
+    def reset(self) -> None:
+        self.on_s = 0.0  # time left on (s)
+        self.lateral_velocity = 0.0  # the odometry's last estimate (m/s, + left)
+
+    def _odometry(self, state, w: float) -> float:
+        """The trunk's lateral velocity (m/s, + left) from the legs in contact (see the module doc)."""
+        contacts = state.foot_contacts.tolist()
+        n = sum(contacts)
+        if not n:
+            return self.lateral_velocity
+        rate = 0.0
+        if self._axis is not None:
+            qd = state.joint_velocities.tolist()
+            rate = sum(a * qd[i] for a, i, c in zip(self._axis, self._abd, contacts, strict=True) if c) / n
+        return -self.walker.height_m * (rate + w)
+
+    def __call__(self, signals) -> None:
+        g, s = self.gains, signals.state
+        w = float(s.angular_velocity[0])
+        if abs(w) >= g.trigger:
+            self.on_s = g.hold_s
+        elif self.on_s <= 0.0:
+            return
+        self.on_s -= self.walker.dt
+        v = self.lateral_velocity = self._odometry(s, w)
+        walker, lim = self.walker, g.limit
+        in_stance = (np.abs(walker.stance_phase(walker.cpg.phases)) <= walker.stance_half_width).tolist()
+        abd = min(max(g.abd_gain * w, -lim), lim)
+        stance = min(max(g.stance_gain * w, -lim), lim)
+        swing = min(max(g.swing_gain * w + g.lift_gain * v, -lim), lim)
+        command = signals.command.copy()
+        for leg, side in enumerate(self._side):
+            command[self._length[leg]] += side * (stance if in_stance[leg] else swing)
+            if self._abd is not None:
+                command[self._abd[leg]] += side * abd
+        signals.command = command
