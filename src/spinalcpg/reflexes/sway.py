@@ -69,6 +69,8 @@ class SwayGains:
         swing_gain: the same, swing legs [s/rad, [0, 3]]; default 0.35.
         lift_gain: swing leg-length change per m/s of lateral velocity [s/m, [0, 5]]; default 1.5.
         limit: largest correction of any one command [-, [0, 1]]; default 1.
+        steering_relief: how much the drive's steering turns the reflex down [-, [0, 10]]; default 4
+            (off from ``|steering|`` 0.25: a turn's roll is wanted, and the reflex would straighten it).
     """
 
     trigger: float = param(1.4, "rad/s", 0.0, 10.0, "roll rate that switches it on", open_low=True)
@@ -78,6 +80,7 @@ class SwayGains:
     swing_gain: float = param(0.35, "s/rad", 0.0, 3.0, "swing leg length per rad/s of roll rate")
     lift_gain: float = param(1.5, "s/m", 0.0, 5.0, "swing leg length per m/s of lateral velocity")
     limit: float = param(1.0, "-", 0.0, 1.0, "largest correction")
+    steering_relief: float = param(4.0, "-", 0.0, 10.0, "reflex turned down per unit |steering|")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -116,6 +119,10 @@ class Sway(Reflex):
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
+        scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
+        if scale <= 0.0:
+            self.on_s = 0.0
+            return
         w = float(s.angular_velocity[0])
         if abs(w) >= g.trigger:
             self.on_s = g.hold_s
@@ -125,9 +132,9 @@ class Sway(Reflex):
         v = self.lateral_velocity = self._odometry(s, w)
         walker, lim = self.walker, g.limit
         in_stance = (np.abs(walker.stance_phase(walker.cpg.phases)) <= walker.stance_half_width).tolist()
-        abd = min(max(g.abd_gain * w, -lim), lim)
-        stance = min(max(g.stance_gain * w, -lim), lim)
-        swing = min(max(g.swing_gain * w + g.lift_gain * v, -lim), lim)
+        abd = scale * min(max(g.abd_gain * w, -lim), lim)
+        stance = scale * min(max(g.stance_gain * w, -lim), lim)
+        swing = scale * min(max(g.swing_gain * w + g.lift_gain * v, -lim), lim)
         command = signals.command.copy()
         for leg, side in enumerate(self._side):
             command[self._length[leg]] += side * (stance if in_stance[leg] else swing)
