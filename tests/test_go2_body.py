@@ -149,3 +149,17 @@ def test_same_seed_same_trajectory(go2_model):
     assert a == b
     np.testing.assert_array_equal(pa, pb)
     assert not np.array_equal(pa, pc)
+
+
+def test_the_reflexes_know_the_go2_hips_and_the_sway_reflex_keeps_it_up_under_kicks(go2_model):
+    from spinalcpg.reflexes import Walker
+    from spinalcpg.sim.conditions import Conditions, run_walk
+
+    body, cpg = make_walker("go2", "trot", model=go2_model)
+    walker = Walker.of(body, cpg)
+    np.testing.assert_allclose(walker.abd_roll_axis, 1.0)  # every hip_joint turns about the trunk's +x
+    assert walker.height_m == body.standing_height
+    falls = {}
+    for reflexes in ("posture", "posture,sway"):  # two 1.5 m/s kicks, at 3 s (to the left) and 6 s
+        falls[reflexes] = run_walk(body, cpg, Conditions(kick_mps=1.5, reflexes=reflexes), 7.0, 0).falls
+    assert falls == {"posture": 1, "posture,sway": 0}

@@ -16,6 +16,7 @@ from spinalcpg.reflexes.posture import Posture, PostureGains
 from spinalcpg.reflexes.righting import Righting
 from spinalcpg.reflexes.stumble import Stumble
 from spinalcpg.reflexes.support import Support
+from spinalcpg.reflexes.sway import Sway, SwayGains
 from spinalcpg.sim.loop import Signals
 
 WEIGHT_N = 150.0
@@ -23,11 +24,11 @@ LEFT, RIGHT = LEG_SIDE > 0, LEG_SIDE < 0
 FRONT, REAR = np.array([True, True, False, False]), np.array([False, False, True, True])
 
 
-def _walker(phases=(0.0, 0.0, 0.0, 0.0)) -> Walker:
+def _walker(phases=(0.0, 0.0, 0.0, 0.0), abd_roll_axis=None) -> Walker:
     cpg = SpinalCPG(12, 3, SpinalCPGConfig(duty_factor=0.5))
     cpg.reset(list(phases))
     return Walker(dt=0.01, n_commands=12, per_leg=3, length_slot=2, swing_slot=1, abd_slot=0,
-                  weight_n=WEIGHT_N, cpg=cpg)
+                  weight_n=WEIGHT_N, cpg=cpg, height_m=0.3, abd_roll_axis=abd_roll_axis)
 
 
 def _signals(**state) -> Signals:
@@ -139,6 +140,54 @@ def test_support_lengthens_the_legs_under_load_and_leans_into_a_slope():
     assert np.all(_legs(uphill.command, 1) > 0.1)  # feet rearward: the trunk leans forward
 
 
+def _sway(**gains) -> Sway:
+    # FL and RR in stance (|phase| <= pi/2 at duty factor 0.5), FR and RL in mid-swing
+    return Sway(_walker(phases=(0.0, 3.0, 3.0, 0.0), abd_roll_axis=np.ones(4)), SwayGains(**gains))
+
+
+def test_sway_answers_a_fast_roll_with_the_hips_against_it_and_lifts_the_leading_swing_feet():
+    reflex = _sway()
+    stance = np.array([True, False, False, True])
+    # pushed to the left: the trunk rolls left (w < 0) over the stance feet FL and RR, which stand still
+    pushed = _signals(angular_velocity=np.array([-3.0, 0.0, 0.0]), foot_forces=np.where(stance, 80.0, 0.0))
+    reflex(pushed)
+    assert reflex.lateral_velocity == pytest.approx(0.3 * 3.0)  # -h (qd + w): moving left at 0.9 m/s
+    abd, length = _legs(pushed.command, 0), _legs(pushed.command, 2)
+    assert np.all(abd[LEFT] < 0) and np.all(abd[RIGHT] > 0)  # every foot to the right: the hips roll it back
+    assert length[0] < 0 and length[3] > 0  # stance: the sinking (left) side extends, the right one shortens
+    assert length[2] > 0 and length[1] < 0  # swing: the left foot (toward the motion) lifts, the right lowers
+    assert np.abs(pushed.cpg_command).max() == 0.0  # the CPG's own command untouched
+    mirrored = _sway()
+    other = _signals(angular_velocity=np.array([3.0, 0.0, 0.0]), foot_forces=np.where(stance, 80.0, 0.0))
+    mirrored(other)
+    np.testing.assert_allclose(_legs(other.command, 0), -abd)
+
+
+def test_sway_waits_for_a_push_holds_then_lets_go_and_yields_to_steering():
+    reflex = _sway(hold_s=0.05)
+    sway = _signals(angular_velocity=np.array([1.0, 0.0, 0.0]))  # the gait's own roll: below the trigger
+    reflex(sway)
+    assert sway.command is sway.cpg_command
+    reflex(_signals(angular_velocity=np.array([2.0, 0.0, 0.0])))  # a push
+    after = []
+    for _ in range(8):
+        signals = _signals(angular_velocity=np.array([0.5, 0.0, 0.0]))
+        reflex(signals)
+        after.append(signals.command is not signals.cpg_command)
+    assert after == [True] * 4 + [False] * 4  # on for hold_s (5 steps of 10 ms, the trigger's own included)
+    turning = _signals(angular_velocity=np.array([3.0, 0.0, 0.0]))
+    turning.drive = Drive(steering=0.25)  # a turn's roll is wanted: off from |steering| 0.25
+    reflex(turning)
+    assert turning.command is turning.cpg_command
+    # legs without an abduction hinge along the roll axis (the Ant, tendons): nothing to act with
+    flat_hips = Sway(_walker())
+    rolled = _signals(angular_velocity=np.array([3.0, 0.0, 0.0]))
+    flat_hips(rolled)
+    assert rolled.command is rolled.cpg_command
+    with pytest.raises(ValueError, match="trigger"):
+        SwayGains(trigger=0.0)
+
+
 def test_sensory_delay_shows_the_state_of_whole_steps_ago():
     delay = SensoryDelay(0.04, 0.01)
     seen = []
@@ -171,3 +220,17 @@ def test_reflexes_none_reproduces_the_open_loop_commands_exactly():
     with_reflexes = run_rollout(body, cpg, 2.0, seed=3, perturbation=0.5, record=True,
                                 reflexes=make_reflexes("posture", body, cpg)).trace
     assert not np.array_equal(plain.commands, with_reflexes.commands)
+
+
+@pytest.mark.parametrize("robot", ["dm-quadruped", "ant"])
+def test_sway_leaves_robots_without_roll_axis_hips_alone(robot):
+    pytest.importorskip("mujoco")
+    from spinalcpg.presets import make_walker
+    from spinalcpg.reflexes import make_reflexes
+    from spinalcpg.sim.rollout import run_rollout
+
+    body, cpg = make_walker(robot, "trot")
+    assert Walker.of(body, cpg).abd_roll_axis is None  # tendons (a yaw hinge) or no abduction
+    runs = [run_rollout(body, cpg, 1.0, seed=1, perturbation=0.5, record=True,
+                        reflexes=make_reflexes(spec, body, cpg)).trace for spec in ("posture", "posture,sway")]
+    np.testing.assert_array_equal(runs[0].commands, runs[1].commands)

@@ -6,7 +6,7 @@ fast vestibulospinal reflexes in the limbs (Wilson & Peterson 1981, Physiol Rev
 pushed sideways answer within 50-100 ms with the limbs' abductors, adductors
 and extensors, loading the limbs of the side the trunk moves toward (Macpherson
 1988, J Neurophysiol 60:204-217). The :mod:`~spinalcpg.reflexes.posture` reflex
-answers the tilt; this one answers a push, at once and strongly, then lets go.
+answers the tilt; this one answers a push, at once and strongly.
 
 Senses: the IMU's roll rate ``w`` (rad/s, + while the right side goes down), the
 foot contacts, the abduction joints' velocities ``qd_i`` (rad/s) and the CPG's
@@ -18,8 +18,7 @@ hanging from an abduction hinge along the trunk's roll axis is ``h x (qd_i + w)`
     v = -h x (mean over the legs in contact of axis_i x qd_i  +  w)
 
 (``axis_i``: the hinge's component along the roll axis, :attr:`Walker.abd_roll_axis`;
-without such hinges, e.g. tendons, the sum is ``w`` alone, the trunk rocking on
-rigid legs; with no foot down ``v`` keeps its last value).
+with no foot down ``v`` keeps its last value).
 
 It switches on when ``|w|`` reaches ``trigger`` (a push: the gait's own roll
 stays below it) and stays on for ``hold_s`` after the last such step. While on,
@@ -41,8 +40,14 @@ trunk rolling at 3 rad/s toward the kick, and the swing foot of that side hits
 the ground: the robot vaults over it, side and nose down, within 0.4 s.
 
 Gains were tuned (CMA-ES, seeds 0-4 and 9 of the default Go2 trot and 0-1 of the
-robust one under 1.5 m/s kicks, then checked on seeds 10-19); the reflex acts on
-any robot (only the lengths where a leg has no abduction channel).
+robust one under 1.5 m/s kicks, then checked on seeds 10-19). Once on, the Go2's
+trot changes into a slower, steadier one whose own roll keeps the reflex on: a
+push leaves the robot walking guarded (1.7 m/s instead of 2.56 on the default trot).
+
+It needs hips that ab/adduct about the roll axis (the Go2's): on a robot without
+them (Gymnasium's Ant: no abduction; dm_control's quadruped: a yaw hinge) it does
+nothing. (Measured: there the lengths alone, triggered by those gaits' own roll
+rates above 1.4 rad/s, slowed the dm quadruped's flat trot from 2.74 to 1.25 m/s.)
 """
 
 from __future__ import annotations
@@ -97,7 +102,7 @@ class Sway(Reflex):
         self._length = [leg * per_leg + walker.length_slot for leg in range(N_LEGS)]
         self._abd = None if walker.abd_slot is None else [leg * per_leg + walker.abd_slot for leg in range(N_LEGS)]
         axis = walker.abd_roll_axis
-        self._axis = None if axis is None or self._abd is None else [float(a) for a in axis]
+        self._axis = None if axis is None or self._abd is None else [float(a) for a in axis]  # None: inactive
         self._side = LEG_SIDE.tolist()
         self.reset()
 
@@ -111,13 +116,13 @@ class Sway(Reflex):
         n = sum(contacts)
         if not n:
             return self.lateral_velocity
-        rate = 0.0
-        if self._axis is not None:
-            qd = state.joint_velocities.tolist()
-            rate = sum(a * qd[i] for a, i, c in zip(self._axis, self._abd, contacts, strict=True) if c) / n
+        qd = state.joint_velocities.tolist()
+        rate = sum(a * qd[i] for a, i, c in zip(self._axis, self._abd, contacts, strict=True) if c) / n
         return -self.walker.height_m * (rate + w)
 
     def __call__(self, signals) -> None:
+        if self._axis is None:
+            return
         g, s = self.gains, signals.state
         scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
         if scale <= 0.0:
@@ -138,6 +143,5 @@ class Sway(Reflex):
         command = signals.command.copy()
         for leg, side in enumerate(self._side):
             command[self._length[leg]] += side * (stance if in_stance[leg] else swing)
-            if self._abd is not None:
-                command[self._abd[leg]] += side * abd
+            command[self._abd[leg]] += side * abd
         signals.command = command
