@@ -70,7 +70,7 @@ class Support(Reflex):
         command[self._length] -= g.load_gain * min(max(self.load_ratio - 1.0, 0.0), 1.0)
         uphill = max(-self.pitch, 0.0)
         if uphill > 0.0:
-            stance = np.abs(w.stance_phase(w.cpg.phases)) <= w.stance_half_width
+            stance = w.in_stance(w.cpg.phases)
             command[self._swing] *= np.where(stance, 1.0 + g.push_gain * uphill, 1.0)
         command[self._swing] -= g.lean_gain * self.pitch
         signals.command = command

@@ -56,7 +56,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from spinalcpg.conventions import LEG_SIDE, N_LEGS
+from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.params import check_fields, param
 from spinalcpg.reflexes.base import Reflex, Walker
 
@@ -98,12 +98,13 @@ class Sway(Reflex):
 
     def __init__(self, walker: Walker, gains: SwayGains = SwayGains()) -> None:  # noqa: B008 -- frozen
         self.walker, self.gains = walker, gains
-        per_leg = walker.per_leg
-        self._length = [leg * per_leg + walker.length_slot for leg in range(N_LEGS)]
-        self._abd = None if walker.abd_slot is None else [leg * per_leg + walker.abd_slot for leg in range(N_LEGS)]
         axis = walker.abd_roll_axis
-        self._axis = None if axis is None or self._abd is None else [float(a) for a in axis]  # None: inactive
+        self._active = axis is not None and walker.abd_slot is not None
+        self._abd = walker.slot(walker.abd_slot).tolist() if self._active else []
+        self._axis = [float(a) for a in axis] if self._active else []
+        self._length = walker.slot(walker.length_slot).tolist()
         self._side = LEG_SIDE.tolist()
+        self._zeros = [0.0] * walker.n_commands
         self.reset()
 
     def reset(self) -> None:
@@ -121,7 +122,7 @@ class Sway(Reflex):
         return -self.walker.height_m * (rate + w)
 
     def __call__(self, signals) -> None:
-        if self._axis is None:
+        if not self._active:
             return
         g, s = self.gains, signals.state
         scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
@@ -135,13 +136,13 @@ class Sway(Reflex):
             return
         self.on_s -= self.walker.dt
         v = self.lateral_velocity = self._odometry(s, w)
-        walker, lim = self.walker, g.limit
-        in_stance = (np.abs(walker.stance_phase(walker.cpg.phases)) <= walker.stance_half_width).tolist()
+        lim = g.limit
         abd = scale * min(max(g.abd_gain * w, -lim), lim)
         stance = scale * min(max(g.stance_gain * w, -lim), lim)
         swing = scale * min(max(g.swing_gain * w + g.lift_gain * v, -lim), lim)
-        command = signals.command.copy()
-        for leg, side in enumerate(self._side):
-            command[self._length[leg]] += side * (stance if in_stance[leg] else swing)
-            command[self._abd[leg]] += side * abd
-        signals.command = command
+        delta = self._zeros.copy()  # in Python floats: a dozen numpy calls on 4 legs cost 4x more
+        for side, i_abd, i_length, in_stance in zip(self._side, self._abd, self._length,
+                                                    self.walker.in_stance(self.walker.cpg.phases), strict=True):
+            delta[i_abd] = side * abd
+            delta[i_length] = side * (stance if in_stance else swing)
+        signals.command = signals.command + np.array(delta)
