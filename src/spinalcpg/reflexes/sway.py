@@ -1,12 +1,13 @@
 """The sway reflex: a sideways push, sensed as a fast roll, answered through the hips and the leg lengths.
 
-Biology: the semicircular canals sense the trunk's angular velocity and drive
-fast vestibulospinal reflexes in the limbs (Wilson & Peterson 1981, Physiol Rev
-61:1-46: the canals' dynamic responses, beside the otoliths' static ones); cats
-pushed sideways answer within 50-100 ms with the limbs' abductors, adductors
-and extensors, loading the limbs of the side the trunk moves toward (Macpherson
-1988, J Neurophysiol 60:204-217). The :mod:`~spinalcpg.reflexes.posture` reflex
-answers the tilt; this one answers a push, at once and strongly.
+Biology: the semicircular canals sense the head's angular velocity and drive
+fast vestibulospinal reflexes in the limbs, beside the otoliths' responses to a
+held tilt (Wilson & Peterson, "Peripheral and central substrates of
+vestibulospinal reflexes", Physiol Rev 1978); cats whose support is shifted
+sideways answer with directionally tuned activity of the limbs' abductors,
+adductors and extensors (Macpherson, "Strategies that simplify the control of
+quadrupedal stance", J Neurophysiol 1988). The :mod:`~spinalcpg.reflexes.posture`
+reflex answers the tilt; this one answers a push, at once and strongly.
 
 Senses: the IMU's roll rate ``w`` (rad/s, + while the right side goes down), the
 foot contacts, the abduction joints' velocities ``qd_i`` (rad/s) and the CPG's
@@ -34,15 +35,18 @@ foot is moved to the right of the trunk: a stance foot cannot move, so its hip
 rolls the trunk back (ab/adduction against the roll); the stance legs of the
 sinking side extend and those of the rising side shorten; and the swing feet
 of the side the trunk moves toward are lifted (``v`` > 0 shortens the left swing
-legs), so they do not catch the ground early. Measured on the Go2 (README,
+legs), so they do not catch the ground early. Descending modulation, as in the
+posture reflex: every correction is scaled by ``1 - steering_relief x |steering|``
+(none from ``|steering|`` 0.25 at the default), as a turn rolls the trunk too. Measured on the Go2 (README,
 "Reflexes"): without it a 1.5 m/s kick lands the diagonal pair sideways, sets the
 trunk rolling at 3 rad/s toward the kick, and the swing foot of that side hits
 the ground: the robot vaults over it, side and nose down, within 0.4 s.
 
 Gains were tuned (CMA-ES, seeds 0-4 and 9 of the default Go2 trot and 0-1 of the
 robust one under 1.5 m/s kicks, then checked on seeds 10-19). Once on, the Go2's
-trot changes into a slower, steadier one whose own roll keeps the reflex on: a
-push leaves the robot walking guarded (1.7 m/s instead of 2.56 on the default trot).
+trot changes into a slower one that rocks from side to side (roll rate about 4 rad/s)
+and so keeps the reflex on: a push leaves the robot walking guarded (1.67 m/s, cost of
+transport 4.4, instead of 2.56 and 0.88 on the default trot).
 
 It needs hips that ab/adduct about the roll axis (the Go2's): on a robot without
 them (Gymnasium's Ant: no abduction; dm_control's quadruped: a yaw hinge) it does
@@ -67,7 +71,7 @@ class SwayGains:
 
     Attributes:
         trigger: the roll rate that switches it on [rad/s, (0, 10]]; default 1.4 (the evolved
-            Go2 trot's own roll rate stays below 1.3 on flat ground).
+            Go2 trot's own roll rate stays below 1.3 rad/s on flat ground: there it never switches on).
         hold_s: how long it stays on after the last step at or above the trigger [s, [0, 10]]; default 1.
         abd_gain: abduction per rad/s of roll rate, every leg [s/rad, [0, 3]]; default 1.2.
         stance_gain: leg-length change per rad/s of roll rate, stance legs [s/rad, [0, 3]]; default 1.9.
