@@ -103,6 +103,18 @@ def test_bad_command_raises(go2_model, command):
     np.testing.assert_array_equal(body.data.ctrl, ctrl)
 
 
+def test_commands_are_clipped_at_the_limit_a_motor_program_may_raise(go2_model):
+    body = Go2Body(model=go2_model)
+    thigh = command_index("FL", "hip", 3)
+    body.step(np.full(12, 3.0))  # the gait's reach: +-1
+    reach_1 = body.data.ctrl[thigh]
+    body.step(np.full(12, 3.0), limit=3.0)  # a righting program's reach: the thigh's target 3x further
+    assert body.data.ctrl[thigh] - body._bias[thigh] == pytest.approx(3.0 * (reach_1 - body._bias[thigh]))
+    for bad in (0.5, float("nan"), 11.0):
+        with pytest.raises(ValueError, match="limit"):
+            body.step(np.zeros(12), limit=bad)
+
+
 @pytest.mark.parametrize(
     "kwargs",
     [

@@ -5,15 +5,16 @@ import math
 import numpy as np
 import pytest
 
+from spinalcpg.bodies import ROBOTS, make_body
 from spinalcpg.bodies.base import BodyState
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
-from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, reflex_names
+from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, make_reflexes, reflex_names
 from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture, PostureGains
-from spinalcpg.reflexes.righting import Righting
+from spinalcpg.reflexes.righting import Righting, RightingGains, RightingPose
 from spinalcpg.reflexes.stumble import Stumble
 from spinalcpg.reflexes.support import Support
 from spinalcpg.sim.loop import Signals
@@ -110,20 +111,53 @@ def test_stumble_lifts_a_blocked_swing_foot_higher_and_slows_its_swing():
     assert stance.phase_shift(_signals(foot_forces=np.array([30.0, 0.0, 0.0, 0.0]))) is None
 
 
-def test_righting_runs_only_when_tipped_over_and_pushes_with_the_lower_side():
-    reflex = Righting(_walker())
+def test_righting_runs_only_when_tipped_over_and_takes_its_pose_from_the_attitude():
+    back = RightingPose(0.0, 3.0, 0.0, 4.0, 0.0, -1.0)
+    side = RightingPose(1.0, -1.0, 0.0, 0.0, -0.5, 0.5)
+    gains = RightingGains(reach=4.0, back=back, side=side, rock=RightingPose())
+    reflex = Righting(_walker(), gains)
     upright = _signals()
     reflex(upright)
-    assert not reflex.active and upright.command is upright.cpg_command
-    reflex.elapsed_s = 0.0
-    on_right_side = _signals(up_z=0.0, roll=math.pi / 2)
-    for _ in range(30):  # into the first push
-        reflex(on_right_side)
-    assert reflex.active
+    assert not reflex.active and upright.command is upright.cpg_command and upright.command_limit == 1.0
+    on_right_side = _signals(up_z=0.299, roll=math.pi / 2)  # roll +: the right side is the lower one
+    reflex(on_right_side)
+    assert reflex.active and on_right_side.command_limit == 4.0
     length, abd = _legs(on_right_side.command, 2), _legs(on_right_side.command, 0)
-    assert np.all(length[RIGHT] < 0) and np.all(length[LEFT] > 0) and np.all(abd[RIGHT] > 0)
+    # the side pose (to 1e-3: up_z just below on_up_z), the lower legs long and wide
+    np.testing.assert_allclose(length, np.where(RIGHT, -0.5, 0.5), atol=2e-3)
+    np.testing.assert_allclose(abd, np.where(RIGHT, 1.0, -1.0), atol=4e-3)
+    on_its_back = _signals(up_z=-1.0, roll=math.pi / 2)  # the lower side was fixed when it started
+    reflex(on_its_back)
+    assert np.all(_legs(on_its_back.command, 1)[LEFT] == 4.0) and np.all(_legs(on_its_back.command, 1)[RIGHT] == 0)
     reflex(_signals(up_z=0.95))
     assert not reflex.active
+    reflex.reset()
+    on_left_side = _signals(up_z=0.0, roll=-math.pi / 2)
+    reflex(on_left_side)
+    assert np.all(_legs(on_left_side.command, 0)[LEFT] > 0) and np.all(_legs(on_left_side.command, 0)[RIGHT] < 0)
+
+
+def test_a_righting_program_is_checked_and_every_robot_has_a_valid_one():
+    gains = RightingGains(reach=3.0, period_s=1.5)
+    assert RightingGains.from_program(gains.program()) == gains
+    with pytest.raises(ValueError, match="20 numbers"):
+        RightingGains.from_program((1.0, 2.0))
+    with pytest.raises(ValueError, match="reach"):
+        RightingGains(reach=0.5)
+    with pytest.raises(ValueError, match="abd_lower"):
+        RightingPose(abd_lower=float("nan"))
+    for robot in ROBOTS:
+        assert RightingGains.for_robot(robot).reach >= 1.0
+
+
+def test_make_reflexes_takes_gains_by_name_and_refuses_an_unknown_name():
+    body = make_body("dm-quadruped")
+    cpg = SpinalCPG(body.n_commands, 3)
+    gains = RightingGains(reach=2.0)
+    (reflex,) = make_reflexes("righting", body, cpg, {"righting": gains})
+    assert reflex.gains is gains
+    with pytest.raises(ValueError, match="'rightng' is not a reflex"):
+        make_reflexes("righting", body, cpg, {"rightng": gains})
 
 
 def test_support_lengthens_the_legs_under_load_and_leans_into_a_slope():

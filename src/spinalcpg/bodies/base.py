@@ -28,6 +28,8 @@ RANDOM_START_HEIGHT_FRACTION: float = 1.0
 RAISE_STEP_M: float = 0.01
 #: At most this many raising steps (1 m at 0.01 m).
 MAX_RAISE_STEPS: int = 100
+#: The largest command limit :meth:`MujocoBody.step` takes (every joint's range lies within it).
+MAX_COMMAND_LIMIT: float = 10.0
 
 
 @dataclass
@@ -220,14 +222,19 @@ class MujocoBody:
         self._ctrl_from_command(np.zeros(self.n_commands))
         return self.state()
 
-    def step(self, command: np.ndarray) -> None:
+    def step(self, command: np.ndarray, limit: float = 1.0) -> None:
         """Apply ``command`` (layout of :attr:`n_commands`, values in [-1, 1]) for one
         control period of :attr:`control_dt` s, accumulating actuator work in
         :attr:`energy_j`.
 
+        ``limit`` (in [1, :data:`MAX_COMMAND_LIMIT`]): the command is clipped to [-limit, limit]. The gait stays within
+        [-1, 1] (the profile's joint scales); a motor program that needs the joints' whole
+        range (the righting reflex) passes more, and MuJoCo clamps each target to its
+        actuator's control range (the joint's range).
+
         Raises:
-            ValueError: if the command has the wrong shape or a non-finite value
-                (nothing reaches an actuator then).
+            ValueError: if the command has the wrong shape or a non-finite value, or the limit
+                is out of range (nothing reaches an actuator then).
         """
         command = np.asarray(command, dtype=float)
         if command.shape != (self.n_commands,):
@@ -235,8 +242,10 @@ class MujocoBody:
         # a NaN or an infinity makes the sum non-finite (the cheap test; huge finite values may too)
         if not math.isfinite(command.sum()) and not np.isfinite(command).all():
             raise ValueError(f"command must be finite, got {command}")
+        if limit != 1.0 and not 1.0 <= limit <= MAX_COMMAND_LIMIT:
+            raise ValueError(f"limit must be a number in [1, {MAX_COMMAND_LIMIT:g}], got {limit!r}")
         # np.minimum/np.maximum: same result as np.clip, at half its call overhead
-        self._ctrl_from_command(np.minimum(np.maximum(command, -1.0), 1.0))
+        self._ctrl_from_command(np.minimum(np.maximum(command, -limit), limit))
         m, d = self.model, self.data
         force, velocity = self._force, self._velocity
         for row in self._power_rows:

@@ -33,6 +33,9 @@ class Robot:
         env_id: its Gymnasium id (registered by ``import spinalcpg``).
         profile_genes: profile fields that evolution searches by default.
         scale_genes: joint-scale fields that ``evolve --joint-scales`` adds.
+        righting: its roll-over program for the righting reflex, as plain numbers:
+            ``(period_s, reach, tuck x 6, push x 6)`` (see
+            :class:`~spinalcpg.reflexes.righting.RightingGains`); empty for the reflex's defaults.
     """
 
     name: str
@@ -44,6 +47,7 @@ class Robot:
     env_id: str
     profile_genes: tuple[GeneSpec, ...] = ()
     scale_genes: tuple[GeneSpec, ...] = ()
+    righting: tuple[float, ...] = ()
 
     def _attr(self, name: str):
         return getattr(importlib.import_module(self.module), name)
@@ -73,6 +77,8 @@ ROBOTS: dict[str, Robot] = {
             spec_function="go2_spec", env_id="spinalcpg/Go2-v0",
             profile_genes=(("kp", 20.0, 200.0), ("kd", 0.2, 6.0)),
             scale_genes=(("joint_scale", 0.3, 1.0, 1), ("joint_scale", 0.3, 1.0, 2)),
+            righting=(4.5, 1.27, 0, 0, 0, 4.5, 0, -1.5, -2.69, -0.2, 3.31, -1.0, -0.35, 1.98,
+                      1.61, -1.78, -0.33, 0.88, 1.15, -1.17),
         ),
         Robot(
             name="dm-quadruped",

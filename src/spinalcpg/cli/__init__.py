@@ -23,6 +23,7 @@ COMMANDS: dict[str, str] = {
     "gaits": "gaits",
     "robustness": "robustness",
     "calibrate": "calibrate",
+    "righting": "righting",
 }
 
 EXIT_USAGE = 2

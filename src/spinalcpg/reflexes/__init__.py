@@ -18,6 +18,8 @@ body and its CPG. ``none`` gives exactly the open-loop commands.
 
 from __future__ import annotations
 
+from collections.abc import Mapping
+
 from spinalcpg.reflexes.base import Reflex, SensoryFeedback, Walker
 from spinalcpg.reflexes.delay import SensoryDelay
 from spinalcpg.reflexes.load import LoadFeedback
@@ -55,10 +57,19 @@ def reflex_names(spec) -> tuple[str, ...]:
     return tuple(n for n in REFLEXES if n in names)  # the registry's order, each once
 
 
-def make_reflexes(spec, body, cpg) -> list[Reflex]:
-    """The reflexes ``spec`` names (see :func:`reflex_names`), built for ``body`` and ``cpg``."""
+def make_reflexes(spec, body, cpg, gains: Mapping[str, object] | None = None) -> list[Reflex]:
+    """The reflexes ``spec`` names (see :func:`reflex_names`), built for ``body`` and ``cpg``.
+
+    ``gains``: reflex name -> its gains object (e.g. ``{"righting": RightingGains(...)}``), for those
+    not to be built with their defaults; a name that is not a reflex is a ValueError.
+    """
+    gains = dict(gains or {})
+    for name in gains:
+        if name not in REFLEXES:
+            raise ValueError(f"gains: {name!r} is not a reflex; the reflexes are {list(REFLEXES)}")
     walker = Walker.of(body, cpg)
-    return [REFLEXES[name](walker) for name in reflex_names(spec)]
+    return [REFLEXES[name](walker, gains[name]) if name in gains else REFLEXES[name](walker)
+            for name in reflex_names(spec)]
 
 
 __all__ = ["DEFAULT_REFLEXES", "REFLEXES", "Reflex", "SensoryDelay", "SensoryFeedback", "Walker", "make_reflexes",

@@ -47,6 +47,7 @@ class Walker:
         abd_slot: slot index, or None (no abduction channel).
         weight_n: the robot's weight (N).
         cpg: the CPG (its phases and duty factor).
+        robot: the robot's registry name (its own programs: the righting reflex's).
     """
 
     dt: float
@@ -57,6 +58,7 @@ class Walker:
     abd_slot: int | None
     weight_n: float
     cpg: SpinalCPG
+    robot: str = ""
 
     @classmethod
     def of(cls, body: MujocoBody, cpg: SpinalCPG) -> Walker:
@@ -68,7 +70,7 @@ class Walker:
             length, swing = names.index("knee"), names.index("hip")
             abd = names.index("abd") if "abd" in names else None
         per_leg = body.n_commands // N_LEGS
-        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg)
+        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg, body.name)
 
     def slot(self, slot: int) -> np.ndarray:
         """Command indices of ``slot`` on the four legs (FL, FR, RL, RR)."""

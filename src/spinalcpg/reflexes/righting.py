@@ -3,70 +3,162 @@
 Biology: righting reactions are brainstem/spinal programs released by the
 vestibular organs when the body is not upright (Magnus 1926): the limbs of the
 lower side push against the ground and those of the upper side fold over, so
-the trunk rolls back onto its feet.
+the trunk rolls back onto its feet. Each species has its own program (a cat
+twists, a beetle rocks); so here each robot has its own, found by search
+(:mod:`spinalcpg.evolution.righting`) and kept in its registry entry
+(:attr:`~spinalcpg.bodies.registry.Robot.righting`).
 
 Program: it starts when the trunk's up axis has a world-z component below
-``on_up_z`` and stops when it is above ``off_up_z``. The roll direction is
-fixed when it starts, by the sign of the IMU's roll (the lower side is the one
-the trunk lies on). While it runs, the CPG's command is replaced by pulses of
-``period_s`` seconds, ``push = 0.5 - 0.5 cos(2 pi t / period_s)`` (0 -> 1 -> 0)::
+``on_up_z`` (fallen: on its side or back) and stops when it is above
+``off_up_z``. The roll direction is fixed when it starts, by the sign of the
+IMU's roll (the lower side is the one the trunk lies on; on its back either
+side will do). While it runs, the CPG's command is replaced by a pose that
+follows the trunk's attitude, with a rocking on top (period ``period_s``)::
 
-    lower legs:  length = -push (extend),  abd = +push (feet away from the body)
-    upper legs:  length = +push (fold),    abd = -push (feet over the body)
-    swing (hip): 0
+    w = clip((up_z + 1) / (on_up_z + 1), 0, 1)          (0 on its back, 1 on its side)
+    command = (1 - w) back + w side + sin(2 pi t / period_s) rock
 
-On a robot without an abduction channel only the lengths push.
+per slot, for the legs of the lower side and of the upper side. A pose gives,
+in command units, the abduction (``abd``, + feet away from the midline), the
+swing (hip, + foot rearward) and the length (+ shorter leg) of the legs of the
+lower and of the upper side. Commands may reach ``reach`` (>= 1), beyond the
+gait's [-1, 1]: a roll-over needs the joints' whole range (the Go2 swings its
+thighs round over its back), and MuJoCo clamps each target to its joint's
+range. On a robot without an abduction channel the abduction values are not
+used. Inputs: the IMU's up-axis z and roll, only.
 """
 
 from __future__ import annotations
 
 import math
-from dataclasses import dataclass
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
+from spinalcpg.bodies.base import MAX_COMMAND_LIMIT
+from spinalcpg.bodies.registry import get_robot
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.params import check_fields, param
 from spinalcpg.reflexes.base import Reflex, Walker
 
+#: The largest reach a program may ask for (command units): the body's largest command limit.
+MAX_REACH: float = MAX_COMMAND_LIMIT
+
+
+@dataclass(frozen=True)
+class RightingPose:
+    """One pose of the program, in command units (each in [-MAX_REACH, MAX_REACH], used up to ``reach``).
+
+    Attributes:
+        abd_lower, abd_upper: abduction of the lower-side / upper-side legs (+ feet away from the midline).
+        swing_lower, swing_upper: the hip's swing (+ foot rearward).
+        length_lower, length_upper: leg length (+ shorter: the knee flexes).
+    """
+
+    abd_lower: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "abduction, lower-side legs")
+    abd_upper: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "abduction, upper-side legs")
+    swing_lower: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "swing, lower-side legs")
+    swing_upper: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "swing, upper-side legs")
+    length_lower: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "length, lower-side legs")
+    length_upper: float = param(0.0, "-", -MAX_REACH, MAX_REACH, "length, upper-side legs")
+
+    def __post_init__(self) -> None:
+        check_fields(self)
+
+    @classmethod
+    def from_values(cls, values) -> RightingPose:
+        """A pose from six numbers in field order; ValueError naming the count otherwise."""
+        values = tuple(values)
+        if len(values) != len(fields(cls)):
+            raise ValueError(f"a righting pose takes {len(fields(cls))} numbers, got {len(values)}: {values!r}")
+        return cls(*values)
+
+    def values(self) -> tuple[float, ...]:
+        """The six numbers, in field order."""
+        return tuple(getattr(self, f.name) for f in fields(self))
+
+
+#: The program's poses, in the order of the registry's numbers (:meth:`RightingGains.for_robot`).
+POSES: tuple[str, ...] = ("back", "side", "rock")
+
 
 @dataclass(frozen=True)
 class RightingGains:
-    """Thresholds and timing of the righting program.
+    """Thresholds, timing and poses of the righting program (see the module doc).
 
     Attributes:
         on_up_z: start below this up-axis z [-, [-1, 1]]; default 0.3 (the fall threshold).
         off_up_z: stop above this up-axis z [-, [-1, 1]], > on_up_z; default 0.8.
-        period_s: one push [s, (0, 5]]; default 0.8.
-        strength: the push's amplitude [-, [0, 1]]; default 1.
+        period_s: the rocking's period [s, (0, 5]]; default 0.8.
+        reach: the largest ``|command|`` the program sends [-, [1, MAX_REACH]]; default 1.
+        back, side: the poses on its back and on its side (:class:`RightingPose`); defaults:
+            the lower legs long and wide, the upper ones folded over the body (0.5 each).
+        rock: the rocking's amplitude per slot; default 0.5 on the lengths (lower -, upper +).
     """
 
     on_up_z: float = param(0.3, "-", -1.0, 1.0, "start below this up-axis z")
     off_up_z: float = param(0.8, "-", -1.0, 1.0, "stop above this up-axis z")
-    period_s: float = param(0.8, "s", 0.0, 5.0, "one push", open_low=True)
-    strength: float = param(1.0, "-", 0.0, 1.0, "push amplitude")
+    period_s: float = param(0.8, "s", 0.0, 5.0, "period of the rocking", open_low=True)
+    reach: float = param(1.0, "-", 1.0, MAX_REACH, "largest |command| sent")
+    back: RightingPose = field(default_factory=lambda: RightingPose(0.5, -0.5, 0.0, 0.0, -0.5, 0.5))
+    side: RightingPose = field(default_factory=lambda: RightingPose(0.5, -0.5, 0.0, 0.0, -0.5, 0.5))
+    rock: RightingPose = field(default_factory=lambda: RightingPose(0.0, 0.0, 0.0, 0.0, -0.5, 0.5))
 
     def __post_init__(self) -> None:
         check_fields(self)
         if self.off_up_z <= self.on_up_z:
             raise ValueError(f"off_up_z must be > on_up_z ({self.on_up_z}), got {self.off_up_z!r}")
+        for name in POSES:
+            if not isinstance(getattr(self, name), RightingPose):
+                raise ValueError(f"{name} must be a RightingPose, got {getattr(self, name)!r}")
+
+    @classmethod
+    def from_program(cls, program) -> RightingGains:
+        """The gains of a program as plain numbers: ``(reach, period_s, back x 6, side x 6, rock x 6)``."""
+        program = tuple(float(v) for v in program)
+        n = 2 + 6 * len(POSES)
+        if len(program) != n:
+            raise ValueError(f"a righting program takes {n} numbers (reach, period_s, then 6 per pose "
+                             f"{', '.join(POSES)}), got {len(program)}")
+        reach, period_s, *rest = program
+        poses = {name: RightingPose.from_values(rest[6 * k: 6 * k + 6]) for k, name in enumerate(POSES)}
+        return cls(period_s=period_s, reach=reach, **poses)
+
+    def program(self) -> tuple[float, ...]:
+        """The inverse of :meth:`from_program`."""
+        return (self.reach, self.period_s, *(v for name in POSES for v in getattr(self, name).values()))
+
+    @classmethod
+    def for_robot(cls, robot: str) -> RightingGains:
+        """The program of ``robot``'s registry entry (:attr:`~spinalcpg.bodies.registry.Robot.righting`),
+        or the defaults where it has none."""
+        program = get_robot(robot).righting
+        return cls.from_program(program) if program else cls()
 
 
 class Righting(Reflex):
-    """Roll-over program when the trunk is on its side or back (see the module doc)."""
+    """Roll-over program when the trunk is on its side or back (see the module doc).
+
+    Args:
+        walker: the walker facts.
+        gains: the program; None for the robot's own (:meth:`RightingGains.for_robot`).
+    """
 
     name = "righting"
 
-    def __init__(self, walker: Walker, gains: RightingGains = RightingGains()) -> None:  # noqa: B008 -- frozen
-        self.walker, self.gains = walker, gains
-        self._length = walker.slot(walker.length_slot)
-        self._abd = None if walker.abd_slot is None else walker.slot(walker.abd_slot)
+    def __init__(self, walker: Walker, gains: RightingGains | None = None) -> None:
+        self.walker = walker
+        self.gains = RightingGains.for_robot(walker.robot) if gains is None else gains
+        slots = [walker.abd_slot, walker.swing_slot, walker.length_slot]
+        # (command indices, the pose fields' index) per slot the body has: abd 0-1, swing 2-3, length 4-5
+        self._slots = [(walker.slot(slot), 2 * k) for k, slot in enumerate(slots) if slot is not None]
+        self._back, self._side, self._rock = (np.array(getattr(self.gains, name).values()) for name in POSES)
         self.reset()
 
     def reset(self) -> None:
         self.active = False
         self.elapsed_s = 0.0
-        self._lower_side = 0.0
+        self._lower = np.zeros(len(LEG_SIDE), dtype=bool)
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
@@ -74,15 +166,16 @@ class Righting(Reflex):
             if s.up_z >= g.on_up_z:
                 return
             self.active, self.elapsed_s = True, 0.0
-            self._lower_side = -1.0 if s.roll >= 0.0 else 1.0  # roll + : right side (side -1) down
+            self._lower = LEG_SIDE == (-1.0 if s.roll >= 0.0 else 1.0)  # roll + : right side (side -1) down
         elif s.up_z > g.off_up_z:
             self.active = False
             return
-        push = g.strength * (0.5 - 0.5 * math.cos(2.0 * math.pi * self.elapsed_s / g.period_s))
-        lower = LEG_SIDE == self._lower_side
+        w = min(max((s.up_z + 1.0) / (g.on_up_z + 1.0), 0.0), 1.0)
+        pose = self._back + w * (self._side - self._back)
+        pose += math.sin(2.0 * math.pi * self.elapsed_s / g.period_s) * self._rock
         command = np.zeros(self.walker.n_commands)
-        command[self._length] = np.where(lower, -push, push)
-        if self._abd is not None:
-            command[self._abd] = np.where(lower, push, -push)
+        for indices, k in self._slots:
+            command[indices] = np.where(self._lower, pose[k], pose[k + 1])
         signals.command = command
+        signals.command_limit = g.reach
         self.elapsed_s += self.walker.dt

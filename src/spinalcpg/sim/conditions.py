@@ -11,6 +11,7 @@ disturbances. ``spinalcpg walk``, ``spinalcpg robustness`` and the randomised fi
 
 from __future__ import annotations
 
+from collections.abc import Mapping
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
@@ -142,11 +143,13 @@ def parse_conditions(spec: str, reflexes: str | tuple[str, ...] = "default") -> 
 
 
 def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
-             perturbation: float = 0.5, velocity: VelocityMap | None = None, **rollout_kwargs) -> RolloutResult:
+             perturbation: float = 0.5, velocity: VelocityMap | None = None,
+             reflex_gains: Mapping[str, object] | None = None, **rollout_kwargs) -> RolloutResult:
     """One rollout of ``body`` and ``cpg`` (built in ``conditions.scene(seed)``) under ``conditions``.
 
     ``velocity``: the config's velocity map (:func:`spinalcpg.presets.velocity_map`), needed when the
-    conditions command a speed. ``rollout_kwargs`` go to
+    conditions command a speed. ``reflex_gains``: gains of some reflexes instead of their defaults
+    (:func:`~spinalcpg.reflexes.make_reflexes`). ``rollout_kwargs`` go to
     :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
@@ -158,5 +161,5 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
         drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
     return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
                        descending=drive,
-                       reflexes=make_reflexes(conditions.reflexes, body, cpg), disturbances=disturbances,
+                       reflexes=make_reflexes(conditions.reflexes, body, cpg, reflex_gains), disturbances=disturbances,
                        start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)

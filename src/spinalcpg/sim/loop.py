@@ -54,6 +54,9 @@ class Signals:
         cpg_command: the CPG's command this step, values in [-1, 1].
         command: the command sent to the body (the CPG's, corrected by reflexes,
             blended with an actor's by the gate).
+        command_limit: the largest ``|command|`` the body takes this step (1: the gait's
+            reach; a motor program that needs the joints' whole range, the righting
+            reflex, raises it; see :meth:`~spinalcpg.bodies.base.MujocoBody.step`).
     """
 
     state: BodyState
@@ -61,6 +64,7 @@ class Signals:
     feedback: Feedback | None
     cpg_command: np.ndarray
     command: np.ndarray
+    command_limit: float = 1.0
 
 
 class BrainstemStage:
@@ -168,7 +172,7 @@ class ControlLoop:
     def plan(self) -> Signals:
         """Run the stages up to the actuation point (brainstem, feedback, CPG, reflexes)."""
         signals = self.signals
-        signals.feedback = None
+        signals.feedback, signals.command_limit = None, 1.0
         for stage in self._planning:
             stage(signals)
         return signals
@@ -178,7 +182,7 @@ class ControlLoop:
         signals = self.signals
         for stage in self._acting:
             stage(signals)
-        self.body.step(signals.command)
+        self.body.step(signals.command, signals.command_limit)
         signals.state = state = self.body.state()
         return state
 

@@ -6,8 +6,8 @@ seed) with each reflex set:
 
 * ``survive``: no fall in the whole run (the shared fall definition);
 * ``survive_clean``: no fall and no robot part but the feet on the ground (held steering);
-* ``righted``: from a random orientation, upright (up-axis z > 0.8) within
-  :data:`RIGHTING_DEADLINE_S` and never fallen again until the end.
+* ``righted``: from a random orientation, upright within the deadline and never
+  fallen again until the end (:func:`spinalcpg.bodies.falls.righted`).
 
 :func:`robustness_table` spreads the rollouts over a :mod:`spinalcpg.parallel`
 backend (every work item is the pure function :func:`evaluate`).
@@ -20,15 +20,10 @@ from dataclasses import dataclass, replace
 
 import numpy as np
 
-from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z
+from spinalcpg.bodies.falls import righted
 from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES
 from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.tasks.walk import walker_for
-
-#: Upright again within this long after a random start (s).
-RIGHTING_DEADLINE_S: float = 3.0
-#: Up-axis z above which the trunk counts as upright.
-UPRIGHT_UP_Z: float = 0.8
 
 
 @dataclass(frozen=True)
@@ -90,7 +85,8 @@ def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: i
     result = run_walk(body, cpg, conditions, seconds, seed, record=righting, stop_on_fall=not righting,
                       on_step=count_other_contact if row.rule == "survive_clean" else None)
     if righting:
-        success = _righted(result.trace, body.standing_height)
+        trace = result.trace
+        success = righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
     else:
         success = result.falls == 0 and (row.rule == "survive" or other_contact[0] == 0)
     return {"success": bool(success), "speed_mps": result.mean_forward_speed_mps, "falls": result.falls,
@@ -102,16 +98,6 @@ def _robot_mass(robot: str, config_path: str | None, variant: str | None) -> flo
     """The robot's own mass (kg) with the config's body profile (built once per process)."""
     body, _, _ = walker_for(robot, Conditions(), 0, config_path=config_path, variant=variant)
     return body.mass
-
-
-def _righted(trace, standing_height: float) -> bool:
-    """Upright within the deadline, and after that never below the fall thresholds."""
-    up = np.flatnonzero((trace.up_z > UPRIGHT_UP_Z) & (trace.time_s <= RIGHTING_DEADLINE_S))
-    if up.size == 0:
-        return False
-    after = slice(int(up[0]), None)
-    height = trace.position[after, 2]
-    return bool(np.all(trace.up_z[after] >= FALL_UP_Z) and np.all(height >= FALL_HEIGHT_FRACTION * standing_height))
 
 
 def robustness_table(robot: str, backend, *, seeds: int = 10, seconds: float = 20.0, ablation: bool = False,
