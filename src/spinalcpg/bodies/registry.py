@@ -77,8 +77,9 @@ ROBOTS: dict[str, Robot] = {
             spec_function="go2_spec", env_id="spinalcpg/Go2-v0",
             profile_genes=(("kp", 20.0, 200.0), ("kd", 0.2, 6.0)),
             scale_genes=(("joint_scale", 0.3, 1.0, 1), ("joint_scale", 0.3, 1.0, 2)),
-            righting=(4.5, 1.27, 0, 0, 0, 4.5, 0, -1.5, -2.69, -0.2, 3.31, -1.0, -0.35, 1.98,
-                      1.61, -1.78, -0.33, 0.88, 1.15, -1.17),
+            # the roll-over program found by `spinalcpg righting --robot go2 --generations 30 --popsize 12
+            # --starts 16` (random starts, seeds 1000-1015; see README, "Righting")
+            righting=(4.5, 1.902, 3.662, -0.373, 4.041, 3.267, 1.436, 2.892, -2.46, 1.724, 4.468, -4.5, 2.45, 3.766, 3.714, -3.745, -4.205, 3.308, -2.78, -0.756),
         ),
         Robot(
             name="dm-quadruped",

@@ -33,6 +33,9 @@ def add_parser(sub) -> None:
     p.add_argument("--seconds", type=float, default=d.seconds, help=f"each start's run (s, default {d.seconds:g})")
     p.add_argument("--generations", type=int, default=d.generations, help=f"default {d.generations}")
     p.add_argument("--popsize", type=int, default=d.popsize, help=f"default {d.popsize}")
+    p.add_argument("--sigma", type=float, default=d.sigma,
+                   help=f"CMA-ES initial step as a fraction of --reach (default {d.sigma:g}; smaller to refine "
+                        f"the registry's program)")
     p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument("--backend", default="local", choices=BACKENDS, help="local processes or ray (default local)")
     p.add_argument("--address", default=None, help="Ray cluster address (with --backend ray)")
@@ -42,7 +45,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     settings = RightingSearch(reach=args.reach, starts=args.starts, seed=args.seed, seconds=args.seconds,
-                              generations=args.generations, popsize=args.popsize)
+                              generations=args.generations, popsize=args.popsize, sigma=args.sigma)
     if args.robot not in ROBOTS:
         raise ValueError(f"--robot must be one of {list(ROBOTS)}, got {args.robot!r}")
     check_outputs(args, out=(".json",))

@@ -32,7 +32,7 @@ from spinalcpg.reflexes.support import Support
 REFLEXES: dict[str, type[Reflex]] = {cls.name: cls for cls in (LoadFeedback, Stumble, Posture, Support, Righting)}
 #: The reflexes on by default (``--reflexes default``): those that helped somewhere without costing
 #: flat speed or turning on the shipped trots (``spinalcpg robustness --ablation``; README, "Reflexes").
-DEFAULT_REFLEXES: tuple[str, ...] = ("posture",)
+DEFAULT_REFLEXES: tuple[str, ...] = ("posture", "righting")
 
 
 def reflex_names(spec) -> tuple[str, ...]:

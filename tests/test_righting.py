@@ -1,0 +1,41 @@
+"""The righting reflex rights the Go2 from its back and from random starts; without it the Go2 stays down."""
+
+import math
+
+import mujoco
+import numpy as np
+import pytest
+
+from spinalcpg.bodies.falls import righted
+from spinalcpg.presets import build
+from spinalcpg.reflexes import make_reflexes
+from spinalcpg.sim.conditions import Conditions, run_walk
+from spinalcpg.sim.loop import ControlLoop, standard_stages
+
+pytest.importorskip("mujoco_menagerie")
+
+
+def _up_z_on_its_back(reflexes: str, seconds: float = 3.0) -> np.ndarray:
+    body, cpg, _ = build("go2")
+    loop = ControlLoop(body, standard_stages(body, cpg, reflexes=make_reflexes(reflexes, body, cpg)))
+    loop.reset()
+    body.data.qpos[3:7] = (0.0, 1.0, 0.0, 0.0)  # rolled half a turn: on its back
+    body.data.qpos[2] = 0.3
+    mujoco.mj_forward(body.model, body.data)
+    return np.array([loop.step().up_z for _ in range(int(round(seconds / body.control_dt)))])
+
+
+def test_the_go2_rolls_off_its_back_within_3_s_with_its_righting_program_and_stays_there_without():
+    assert _up_z_on_its_back("righting").max() > 0.8
+    assert _up_z_on_its_back("none").max() < -0.9
+
+
+def test_most_random_starts_of_the_go2_are_righted_and_walk_on():
+    conditions = Conditions(start="random", reflexes=("posture", "righting"))
+    successes = 0
+    for seed in range(8):
+        body, cpg, _ = build("go2", scene=conditions.scene(seed))
+        trace = run_walk(body, cpg, conditions, 4.0, seed, record=True).trace
+        successes += righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
+    assert successes >= 6  # 47 of 50 on seeds 0-49 (README); without the reflex 10 of 50
+    assert math.isfinite(trace.up_z[-1])
