@@ -78,8 +78,9 @@ ROBOTS: dict[str, Robot] = {
             profile_genes=(("kp", 20.0, 200.0), ("kd", 0.2, 6.0)),
             scale_genes=(("joint_scale", 0.3, 1.0, 1), ("joint_scale", 0.3, 1.0, 2)),
             # the roll-over program found by `spinalcpg righting --robot go2 --generations 30 --popsize 12
-            # --starts 16` (random starts, seeds 1000-1015; see README, "Righting")
-            righting=(4.5, 1.902, 3.662, -0.373, 4.041, 3.267, 1.436, 2.892, -2.46, 1.724, 4.468, -4.5, 2.45, 3.766, 3.714, -3.745, -4.205, 3.308, -2.78, -0.756),
+            # --starts 16` (seeds 1000-1015), refined by `... --generations 12 --popsize 10 --starts 40
+            # --sigma 0.15` (seeds 1000-1039); README, "Righting"
+            righting=(4.5, 2.196, 4.378, -0.232, 2.424, 3.773, 1.482, 2.601, -2.343, 0.438, 2.646, -3.866, 2.065, 4.036, 3.905, -3.977, -3.982, 4.478, -3.643, -1.6),
         ),
         Robot(
             name="dm-quadruped",
