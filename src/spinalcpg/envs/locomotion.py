@@ -73,7 +73,8 @@ steps, 10 s at every robot's default 100 Hz control).
 ``competence``, ``cpg_weight`` (the gate's w), ``blend_weight`` (the CPG's weight in the
 step's blend: w, lower in a probe, 1 after a guard trip), ``gate`` (the rule's name),
 ``probe`` (None for the agreement rule; else a dict: ``phase`` (``wait``, ``in``, ``hold``,
-``out``, ``recover``), ``weight`` (the probe's CPG weight, None outside a probe), ``probes``,
+``out``, ``recover``), ``boldness`` (0..1, how deep the next probe goes), ``weight`` (the
+probe's CPG weight, None outside a probe), ``probes``,
 ``failed``, ``trips``, ``last_trip`` (``tilt``, ``sink``, ``spin``, ``slow`` or None),
 ``last_score``, ``probe_falls``), ``forward_speed_mps``, ``falls`` (this actor
 life), ``motor_command`` (the blended command sent to the body), ``cpg_command`` (the CPG's

@@ -10,21 +10,26 @@ control, briefly and under guard, and scores what happens.
 **Probes.** Every ``interval_s`` seconds at the gate's weight ``w`` the gate
 lowers the blend weight of the CPG from ``w`` to the probe weight
 
-    w_probe = max(min_weight, w - depth),   depth = depth_start + (depth_end - depth_start) x competence
+    w_probe = max(min_weight, w - depth),   depth = depth_start + (depth_end - depth_start) x boldness
 
-in ``ramp_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
-and ramps back in ``ramp_s``: probes grow deeper (``w`` falls and ``depth`` grows) and
-longer as competence grows, and are bounded by ``min_weight`` <= ``w_probe`` < ``w``
-and ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe
-goes from 0.9 to 0.5 for 1 s; at competence 1, from 0.4 to 0.3 for 3 s.
-
+in ``ramp_in_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
+and ramps back in ``ramp_out_s``. Probes grow longer as competence grows and deeper as they
+stay safe: ``boldness`` (0 for a new actor) gains ``bold_step`` with every probe that ends
+without a tilt, sink or spin trip, whatever it scored, and loses ``bold_cost`` with every such
+trip. Depth cannot follow competence alone: an actor that walks well only while it holds most
+of the control would score nothing in shallow probes and never be probed deeper (the probe
+gate's test plant has one). Probes are bounded by ``min_weight`` <= ``w_probe`` < ``w`` and
+``ramp_in_s + hold_end_s + ramp_out_s`` seconds. With the defaults the first probe goes from
+0.9 to 0.5 for 1 s, the third, after two safe ones, to ``min_weight`` 0.3; at competence 1,
+from 0.4 to 0.3 for 3 s. The ramp in is short, to cross quickly the middle of the blend, where
+two rhythms out of step walk worst; the ramp out is longer (see the guard).
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
 holds part of the control: tilt, sink and spin in probes and between them, slow while
 a probe ramps in and holds. A tilt, sink or spin trip sets the blend weight to 1, the
 CPG alone, from the same control step, holds it ``recovery_s`` and ramps back to ``w``
-in ``ramp_s``. A slow trip is no danger: the probe ends at once and its blend weight
-ramps back up to ``w`` from the next step, in ``ramp_s`` (a jump to the CPG alone from
+in ``ramp_out_s``. A slow trip is no danger: the probe ends at once and its blend weight
+ramps back up to ``w`` from the next step, in ``ramp_out_s`` (a jump to the CPG alone from
 an actor out of step with it is what threw the trunk: on the Go2 the evolved trot a
 quarter cycle behind the hand-tuned one fell 0.7 s after such a jump, 3-4 times in 50k
 steps). A trip ramping in or holding fails the probe (score 0); one between probes
@@ -73,14 +78,22 @@ class ProbeConfig:
             recovery) [s, [0.1, 1e4]]; default 4.0.
         hold_start_s: a probe's hold at competence 0 [s, (0, 60]]; default 1.0.
         hold_end_s: a probe's hold at competence 1 [s, [hold_start_s, 60]]; default 3.0.
-        ramp_s: ramp from w to the probe weight and back [s, [0, 5]]; default 0.5 (an actor a
-            quarter cycle out of step, ramped back in 0.2 s, threw the Go2's trunk past the guard).
+        ramp_in_s: ramp from w down to the probe weight [s, [0, 5]]; default 0.3.
+        ramp_out_s: ramp from the probe weight, or from the CPG alone after a recovery, back to w
+            [s, [0, 5]]; default 1.0 (an actor a quarter cycle out of step, ramped back in 0.2 s,
+            threw the Go2's trunk past the guard).
         settle_s: start of the hold that is not scored [s, [0, hold_start_s)]; default 0.3.
-        depth_start: how far below w a probe goes at competence 0 [-, (0, 1]]; default 0.4.
-        depth_end: the same at competence 1 [-, [depth_start, 1]]; default 0.6.
+        depth_start: how far below w a probe goes at boldness 0 [-, (0, 1]]; default 0.4.
+        depth_end: the same at boldness 1 [-, [depth_start, 1]]; default 0.6 (from w 0.9 to min_weight).
         min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.3 (an actor
             a quarter cycle out of step with the CPG, the evolved trot on the hand-tuned one, fell after
-            probes at 0.1 and 0.2 on the Go2).
+            probes at 0.1 and 0.2 on the Go2, in the ramps back and in the recovery from a trip, and fell
+            as often with the guard off: it walks at 2.2 m/s at blend weight 0.1, but the way back
+            through the blend throws it).
+        bold_step: boldness gained per probe ended without a tilt, sink or spin trip [-, [0, 1]];
+            default 0.25.
+        bold_cost: boldness lost per tilt, sink or spin trip, in a probe or between them [-, [0, 1]];
+            default 0.5.
         recovery_s: CPG alone after a guard trip [s, [0, 60]]; default 1.0.
         competence_rate: share of a probe's score taken into competence [-, (0, 1]]; default 0.25.
         fall_cost: competence lost per fall [-, [0, 1]]; default 0.3.
@@ -91,11 +104,14 @@ class ProbeConfig:
     interval_s: float = param(4.0, "s", 0.1, 1e4, "time at w between probes")
     hold_start_s: float = param(1.0, "s", 0.0, 60.0, "probe hold at competence 0", open_low=True)
     hold_end_s: float = param(3.0, "s", 0.0, 60.0, "probe hold at competence 1", open_low=True)
-    ramp_s: float = param(1.0, "s", 0.0, 5.0, "ramp into and out of a probe")
+    ramp_in_s: float = param(0.3, "s", 0.0, 5.0, "ramp from w down to the probe weight")
+    ramp_out_s: float = param(1.0, "s", 0.0, 5.0, "ramp back up to w, after a probe or a recovery")
     settle_s: float = param(0.3, "s", 0.0, 60.0, "unscored start of the hold")
-    depth_start: float = param(0.4, "-", 0.0, 1.0, "probe depth below w at competence 0", open_low=True)
-    depth_end: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at competence 1", open_low=True)
+    depth_start: float = param(0.4, "-", 0.0, 1.0, "probe depth below w at boldness 0", open_low=True)
+    depth_end: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at boldness 1", open_low=True)
     min_weight: float = param(0.3, "-", 0.0, 1.0, "lowest CPG weight in a probe")
+    bold_step: float = param(0.25, "-", 0.0, 1.0, "boldness gained per probe without a danger trip")
+    bold_cost: float = param(0.5, "-", 0.0, 1.0, "boldness lost per tilt, sink or spin trip")
     recovery_s: float = param(1.0, "s", 0.0, 60.0, "CPG alone after a trip")
     competence_rate: float = param(0.25, "-", 0.0, 1.0, "share of a probe's score taken", open_low=True)
     fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
@@ -114,8 +130,8 @@ class ProbeConfig:
         if self.speed_zero >= 1.0:
             raise ValueError(f"speed_zero must be < 1, got {self.speed_zero!r}")
 
-    def depth(self, competence: float) -> float:
-        return self.depth_start + (self.depth_end - self.depth_start) * competence
+    def depth(self, boldness: float) -> float:
+        return self.depth_start + (self.depth_end - self.depth_start) * boldness
 
     def hold_s(self, competence: float) -> float:
         return self.hold_start_s + (self.hold_end_s - self.hold_start_s) * competence
@@ -152,6 +168,7 @@ class ProbeGate:
             holding), guard trips (all), falls during a probe or the recovery from a trip in one.
         last_trip: the last trip's reason (:data:`~spinalcpg.gating.guard.TRIPS`), or None.
         last_score: the last probe's score (0 for a failed one).
+        boldness: 0..1, how deep the next probe goes (see the module docstring).
     """
 
     def __init__(self, reference_speed_mps: float, control_dt: float, standing_height: float,
@@ -166,7 +183,8 @@ class ProbeGate:
         self.windows = CompetenceEstimator(TARGET_SPEED_FRACTION * reference_speed_mps, control_dt)
         self.reference_speed_mps = float(reference_speed_mps)
         self.control_dt = float(control_dt)
-        self._ramp = _steps(config.ramp_s, control_dt)
+        self._ramp_in = _steps(config.ramp_in_s, control_dt)
+        self._ramp_out = _steps(config.ramp_out_s, control_dt)
         self._settle = _steps(config.settle_s, control_dt)
         self._recovery = _steps(config.recovery_s, control_dt)
         self.history: list[WindowRecord] = []
@@ -183,6 +201,7 @@ class ProbeGate:
     def reset(self) -> None:
         """A new actor's life: competence 0, the gate's starting weight, no probes, no history."""
         self.competence = 0.0
+        self.boldness = 0.0
         self.gate.reset()
         self.windows.reset()
         self.history.clear()
@@ -227,15 +246,21 @@ class ProbeGate:
         if self.phase != "out":  # a probe ramping out was scored at its hold's end
             self._fold(0.0)
         if reason == "slow":  # no danger: the probe ends and ramps back from where it is
+            self._embolden()
             self.probe_weight = self.blend_weight
             self._enter("out")
         else:
+            self.boldness = max(0.0, self.boldness - self.config.bold_cost)
             self._enter("recover")
+
+    def _embolden(self) -> None:
+        """A probe ended without danger: the next goes deeper."""
+        self.boldness = min(1.0, self.boldness + self.config.bold_step)
 
     def _start_probe(self) -> None:
         c, w = self.competence, self.gate.weight
         self.probes += 1
-        self.probe_weight = min(w, max(self.config.min_weight, w - self.config.depth(c)))
+        self.probe_weight = min(w, max(self.config.min_weight, w - self.config.depth(self.boldness)))
         self._hold = max(self._settle + 1, _steps(self.config.hold_s(c), self.control_dt))
         self._speed_sum = self._upright_sum = 0.0
         self._scored = 0
@@ -244,16 +269,16 @@ class ProbeGate:
 
     def _weight_now(self) -> float:
         """The blend weight of this step, and the phase advanced by one step."""
-        w, k, ramp = self.gate.weight, self._k, self._ramp
+        w, k, ramp_in, ramp = self.gate.weight, self._k, self._ramp_in, self._ramp_out
         self._k += 1
         if self.phase == "wait":
             if k + 1 >= self._length:
                 self._start_probe()
             return w
         if self.phase == "in":
-            if k + 1 >= ramp:
+            if k + 1 >= ramp_in:
                 self._enter("hold")
-            return self.probe_weight if ramp == 0 else w + (self.probe_weight - w) * (k + 1) / ramp
+            return self.probe_weight if ramp_in == 0 else w + (self.probe_weight - w) * (k + 1) / ramp_in
         if self.phase == "hold":
             if k + 1 >= self._hold:
                 self._end_probe()
@@ -275,6 +300,7 @@ class ProbeGate:
         n = max(self._scored, 1)
         self.last_score = self.config.score(self._speed_sum / n / self.reference_speed_mps, self._upright_sum / n)
         self._fold(self.last_score)
+        self._embolden()
         self._enter("out")
 
     def step(self, state: BodyState, speed: float, cpg_command: np.ndarray, actor_command: np.ndarray) -> np.ndarray:
@@ -312,7 +338,7 @@ class ProbeGate:
         """The gate's state, for the Gymnasium environments' ``info``."""
         return {"gate": "probe", "competence": self.competence, "cpg_weight": self.cpg_weight,
                 "blend_weight": self.blend_weight,
-                "probe": {"phase": self.phase, "weight": self.probe_weight if self.phase in PROBING
+                "probe": {"phase": self.phase, "boldness": self.boldness, "weight": self.probe_weight if self.phase in PROBING
                           else None, "probes": self.probes, "failed": self.failed, "trips": self.trips,
                           "last_trip": self.last_trip, "last_score": self.last_score,
                           "probe_falls": self.probe_falls}}
