@@ -338,7 +338,8 @@ class ProbeGate:
         """The gate's state, for the Gymnasium environments' ``info``."""
         return {"gate": "probe", "competence": self.competence, "cpg_weight": self.cpg_weight,
                 "blend_weight": self.blend_weight,
-                "probe": {"phase": self.phase, "boldness": self.boldness, "weight": self.probe_weight if self.phase in PROBING
-                          else None, "probes": self.probes, "failed": self.failed, "trips": self.trips,
+                "probe": {"phase": self.phase, "boldness": self.boldness,
+                          "weight": self.probe_weight if self.phase in PROBING else None, "probes": self.probes,
+                          "failed": self.failed, "trips": self.trips,
                           "last_trip": self.last_trip, "last_score": self.last_score,
                           "probe_falls": self.probe_falls}}
