@@ -21,7 +21,7 @@ def _state(t=0.0, roll=0.0, pitch=0.0, height=HEIGHT, rates=(0.0, 0.0), yaw_rate
 
 
 #: Probes every second and a gate five times faster than the default, for short tests.
-FAST = ProbeConfig(interval_s=1.0, competence_rate=0.3, ramp_in_s=0.3, ramp_out_s=0.5)
+FAST = ProbeConfig(interval_s=1.0, competence_rate=0.3, ramp_s=0.5)
 
 
 def _fast_gate(config=FAST):
@@ -70,7 +70,7 @@ def test_the_guard_trips_on_each_condition_and_not_on_a_trot():
 def test_a_trip_returns_control_to_the_cpg_within_one_step(reason, when):
     gate = ProbeGate(V_CPG, DT, HEIGHT)
     config = gate.config
-    first_hold = int(round((config.interval_s + config.ramp_in_s) / DT)) + 20
+    first_hold = int(round((config.interval_s + config.ramp_s) / DT)) + 20
     trip_at = first_hold if when == "hold" else 100
     log = _walk(gate, 1.0, (trip_at + 50) * DT, TRIPPING[reason], trip_at)
     before, at = log[trip_at - 1], log[trip_at]
@@ -87,7 +87,7 @@ def test_a_slow_probe_ends_at_once_and_ramps_back():
     assert gate.last_trip == "slow" and gate.failed == 1 and gate.competence == 0.0
     assert log[trip - 1][1] in ("in", "hold") and log[trip][1] == "out"
     blend = np.array([row[0] for row in log[trip - 1:]])
-    ramp = int(round(gate.config.ramp_out_s / DT))
+    ramp = int(round(gate.config.ramp_s / DT))
     assert np.all(np.diff(blend[:ramp + 1]) > 0)  # rising from the step after the slow state
     assert blend[ramp] == pytest.approx(gate.cpg_weight) and log[trip + ramp][1] == "wait"
 
@@ -129,15 +129,14 @@ def test_probes_are_bounded_in_length_and_depth():
     edges = edges[:len(edges) // 2 * 2]  # whole probes only
     lengths = edges[1::2] - edges[::2]
     assert len(lengths) >= 12
-    assert lengths.max() * DT <= config.ramp_in_s + config.ramp_out_s + config.hold_end_s + 1e-9
-    assert lengths[0] * DT == pytest.approx(config.ramp_in_s + config.ramp_out_s + config.hold_start_s, abs=2 * DT)
+    assert lengths.max() * DT <= 2 * config.ramp_s + config.hold_end_s + 1e-9
+    assert lengths[0] * DT == pytest.approx(2 * config.ramp_s + config.hold_start_s, abs=2 * DT)
     assert lengths[-1] > lengths[0]  # longer as competence grows
     depths = [blend[a + 1:b + 1].min() for a, b in zip(edges[::2], edges[1::2], strict=True)]
     assert depths[0] == pytest.approx(CompetenceGate().w_start - config.depth_start)
     assert depths[1] < depths[0] and depths[-1] == pytest.approx(config.min_weight)  # deeper as it stays safe
-    steps_in, steps_out = config.ramp_in_s / DT, config.ramp_out_s / DT
-    assert -np.diff(blend).max() <= config.depth_end / steps_in + 1e-9  # no jumps without a trip, either way
-    assert np.diff(blend).max() <= config.depth_end / steps_out + 1e-9
+    ramp_steps = config.ramp_s / DT
+    assert np.abs(np.diff(blend)).max() <= config.depth_end / ramp_steps + 1e-9  # no jumps without a trip
 
 
 def test_probes_grow_deeper_while_safe_and_retreat_after_a_danger_trip():

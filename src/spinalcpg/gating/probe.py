@@ -12,24 +12,23 @@ lowers the blend weight of the CPG from ``w`` to the probe weight
 
     w_probe = max(min_weight, w - depth),   depth = depth_start + (depth_end - depth_start) x boldness
 
-in ``ramp_in_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
-and ramps back in ``ramp_out_s``. Probes grow longer as competence grows and deeper as they
+in ``ramp_s``, holds it for ``hold_s = hold_start_s + (hold_end_s - hold_start_s) x competence``
+and ramps back in ``ramp_s``. Probes grow longer as competence grows and deeper as they
 stay safe: ``boldness`` (0 for a new actor) gains ``bold_step`` with every probe that ends
 without a tilt, sink or spin trip, whatever it scored, and loses ``bold_cost`` with every such
 trip. Depth cannot follow competence alone: an actor that walks well only while it holds most
 of the control would score nothing in shallow probes and never be probed deeper (the probe
 gate's test plant has one). Probes are bounded by ``min_weight`` <= ``w_probe`` < ``w`` and
-``ramp_in_s + hold_end_s + ramp_out_s`` seconds. With the defaults the first probe goes from
+``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe goes from
 0.9 to 0.5 for 1 s, the third, after two safe ones, to ``min_weight`` 0.3; at competence 1,
-from 0.4 to 0.3 for 3 s. The ramp in is short, to cross quickly the middle of the blend, where
-two rhythms out of step walk worst; the ramp out is longer (see the guard).
+from 0.4 to 0.3 for 3 s.
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
 holds part of the control: tilt, sink and spin in probes and between them, slow while
 a probe ramps in and holds. A tilt, sink or spin trip sets the blend weight to 1, the
 CPG alone, from the same control step, holds it ``recovery_s`` and ramps back to ``w``
-in ``ramp_out_s``. A slow trip is no danger: the probe ends at once and its blend weight
-ramps back up to ``w`` from the next step, in ``ramp_out_s`` (a jump to the CPG alone from
+in ``ramp_s``. A slow trip is no danger: the probe ends at once and its blend weight
+ramps back up to ``w`` from the next step, in ``ramp_s`` (a jump to the CPG alone from
 an actor out of step with it is what threw the trunk: on the Go2 the evolved trot a
 quarter cycle behind the hand-tuned one fell 0.7 s after such a jump, 3-4 times in 50k
 steps). A trip ramping in or holding fails the probe (score 0); one between probes
@@ -78,10 +77,10 @@ class ProbeConfig:
             recovery) [s, [0.1, 1e4]]; default 4.0.
         hold_start_s: a probe's hold at competence 0 [s, (0, 60]]; default 1.0.
         hold_end_s: a probe's hold at competence 1 [s, [hold_start_s, 60]]; default 3.0.
-        ramp_in_s: ramp from w down to the probe weight [s, [0, 5]]; default 0.3.
-        ramp_out_s: ramp from the probe weight, or from the CPG alone after a recovery, back to w
-            [s, [0, 5]]; default 1.0 (an actor a quarter cycle out of step, ramped back in 0.2 s,
-            threw the Go2's trunk past the guard).
+        ramp_s: ramp from w to the probe weight and back, and from the CPG alone back to w after a
+            recovery [s, [0, 5]]; default 1.0 (an actor a quarter cycle out of step, ramped back in
+            0.2 s, threw the Go2's trunk past the guard; the random actor, ramped in 0.3 s to 0.3, tilted
+            past it and fell in the recovery, seed 3).
         settle_s: start of the hold that is not scored [s, [0, hold_start_s)]; default 0.3.
         depth_start: how far below w a probe goes at boldness 0 [-, (0, 1]]; default 0.4.
         depth_end: the same at boldness 1 [-, [depth_start, 1]]; default 0.6 (from w 0.9 to min_weight).
@@ -104,8 +103,7 @@ class ProbeConfig:
     interval_s: float = param(4.0, "s", 0.1, 1e4, "time at w between probes")
     hold_start_s: float = param(1.0, "s", 0.0, 60.0, "probe hold at competence 0", open_low=True)
     hold_end_s: float = param(3.0, "s", 0.0, 60.0, "probe hold at competence 1", open_low=True)
-    ramp_in_s: float = param(0.3, "s", 0.0, 5.0, "ramp from w down to the probe weight")
-    ramp_out_s: float = param(1.0, "s", 0.0, 5.0, "ramp back up to w, after a probe or a recovery")
+    ramp_s: float = param(1.0, "s", 0.0, 5.0, "ramp into and out of a probe")
     settle_s: float = param(0.3, "s", 0.0, 60.0, "unscored start of the hold")
     depth_start: float = param(0.4, "-", 0.0, 1.0, "probe depth below w at boldness 0", open_low=True)
     depth_end: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at boldness 1", open_low=True)
@@ -183,8 +181,7 @@ class ProbeGate:
         self.windows = CompetenceEstimator(TARGET_SPEED_FRACTION * reference_speed_mps, control_dt)
         self.reference_speed_mps = float(reference_speed_mps)
         self.control_dt = float(control_dt)
-        self._ramp_in = _steps(config.ramp_in_s, control_dt)
-        self._ramp_out = _steps(config.ramp_out_s, control_dt)
+        self._ramp = _steps(config.ramp_s, control_dt)
         self._settle = _steps(config.settle_s, control_dt)
         self._recovery = _steps(config.recovery_s, control_dt)
         self.history: list[WindowRecord] = []
@@ -269,16 +266,16 @@ class ProbeGate:
 
     def _weight_now(self) -> float:
         """The blend weight of this step, and the phase advanced by one step."""
-        w, k, ramp_in, ramp = self.gate.weight, self._k, self._ramp_in, self._ramp_out
+        w, k, ramp = self.gate.weight, self._k, self._ramp
         self._k += 1
         if self.phase == "wait":
             if k + 1 >= self._length:
                 self._start_probe()
             return w
         if self.phase == "in":
-            if k + 1 >= ramp_in:
+            if k + 1 >= ramp:
                 self._enter("hold")
-            return self.probe_weight if ramp_in == 0 else w + (self.probe_weight - w) * (k + 1) / ramp_in
+            return self.probe_weight if ramp == 0 else w + (self.probe_weight - w) * (k + 1) / ramp
         if self.phase == "hold":
             if k + 1 >= self._hold:
                 self._end_probe()
