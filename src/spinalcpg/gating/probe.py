@@ -20,7 +20,7 @@ trip. Depth cannot follow competence alone: an actor that walks well only while 
 of the control would score nothing in shallow probes and never be probed deeper (the probe
 gate's test plant has one). Probes are bounded by ``min_weight`` <= ``w_probe`` < ``w`` and
 ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe goes from
-0.9 to 0.5 for 1 s, the third, after two safe ones, to ``min_weight`` 0.3; at competence 1,
+0.9 to 0.5 for 1 s, each safe one 0.05 deeper, the fifth to ``min_weight`` 0.3; at competence 1,
 from 0.4 to 0.3 for 3 s.
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
