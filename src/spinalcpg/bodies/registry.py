@@ -80,7 +80,10 @@ ROBOTS: dict[str, Robot] = {
             # the roll-over program found by `spinalcpg righting --robot go2 --generations 30 --popsize 12
             # --starts 16` (seeds 1000-1015), refined by `... --generations 12 --popsize 10 --starts 40
             # --sigma 0.15` (seeds 1000-1039); README, "Righting"
-            righting=(4.5, 2.196, 4.378, -0.232, 2.424, 3.773, 1.482, 2.601, -2.343, 0.438, 2.646, -3.866, 2.065, 4.036, 3.905, -3.977, -3.982, 4.478, -3.643, -1.6),
+            righting=(4.5, 2.196,  # reach, period_s
+                      4.378, -0.232, 2.424, 3.773, 1.482, 2.601,  # back
+                      -2.343, 0.438, 2.646, -3.866, 2.065, 4.036,  # side
+                      3.905, -3.977, -3.982, 4.478, -3.643, -1.6),  # rock
         ),
         Robot(
             name="dm-quadruped",

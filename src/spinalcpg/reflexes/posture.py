@@ -85,6 +85,9 @@ class Posture(Reflex):
         self._pitch_map[walker.slot(walker.length_slot)] = -LEG_FORE_AFT
         if walker.abd_slot is not None:
             self._roll_map[walker.slot(walker.abd_slot)] = -LEG_SIDE * gains.abd_gain
+        self._maps = np.stack((self._roll_map, self._pitch_map))
+        # the largest |delta| per unit |r| and |p|: below the limit no clip is needed (the common case)
+        self._roll_peak, self._pitch_peak = float(np.abs(self._roll_map).max()), float(np.abs(self._pitch_map).max())
         self._follow = min(walker.dt / gains.adapt_s, 1.0) if gains.adapt_s > 0.0 else 0.0
         self._roll_ref = self._pitch_ref = 0.0
 
@@ -99,10 +102,12 @@ class Posture(Reflex):
         scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
         if scale <= 0.0:
             return
-        w = s.angular_velocity
+        roll_rate, pitch_rate, _ = s.angular_velocity.tolist()
         db = g.deadband
         roll, pitch = s.roll - self._roll_ref, s.pitch - self._pitch_ref
-        r = g.roll_gain * (roll - min(max(roll, -db), db)) + g.rate_gain * float(w[0])
-        p = g.pitch_gain * (pitch - min(max(pitch, -db), db)) + g.rate_gain * float(w[1])
-        delta = np.clip(scale * (r * self._roll_map + p * self._pitch_map), -g.limit, g.limit)
+        r = scale * (g.roll_gain * (roll - min(max(roll, -db), db)) + g.rate_gain * roll_rate)
+        p = scale * (g.pitch_gain * (pitch - min(max(pitch, -db), db)) + g.rate_gain * pitch_rate)
+        delta = np.dot((r, p), self._maps)
+        if abs(r) * self._roll_peak + abs(p) * self._pitch_peak > g.limit:
+            np.maximum(np.minimum(delta, g.limit, out=delta), -g.limit, out=delta)
         signals.command = signals.command + delta
