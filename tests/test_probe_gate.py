@@ -131,12 +131,44 @@ def test_probes_are_bounded_in_length_and_depth():
     assert len(lengths) >= 12
     assert lengths.max() * DT <= 2 * config.ramp_s + config.hold_end_s + 1e-9
     assert lengths[0] * DT == pytest.approx(2 * config.ramp_s + config.hold_start_s, abs=2 * DT)
-    assert lengths[-1] > lengths[0]  # bolder as competence grows: longer ...
-    first = blend[edges[0] + 1:edges[1] + 1].min()
-    assert first == pytest.approx(CompetenceGate().w_start - config.depth_start)
-    assert blend[edges[-2] + 1:edges[-1] + 1].min() == pytest.approx(config.min_weight)  # ... and deeper
+    assert lengths[-1] > lengths[0]  # longer as competence grows
+    depths = [blend[a + 1:b + 1].min() for a, b in zip(edges[::2], edges[1::2], strict=True)]
+    assert depths[0] == pytest.approx(CompetenceGate().w_start - config.depth_start)
+    assert depths[1] < depths[0] and depths[-1] == pytest.approx(config.min_weight)  # deeper as it stays safe
     ramp_steps = config.ramp_s / DT
     assert np.abs(np.diff(blend)).max() <= config.depth_end / ramp_steps + 1e-9  # no jumps without a trip
+
+
+def test_probes_grow_deeper_while_safe_and_retreat_after_a_danger_trip():
+    """Depth follows the probes' safety, not their score: an actor that earns nothing is still lent
+    deeper control while the guard finds no danger, and a tilt makes the next probe shallower."""
+    gate = _fast_gate()
+    log = _walk(gate, 0.0, 12.0)
+    assert gate.competence == 0.0 and gate.boldness == 1.0
+    assert min(row[0] for row in log) == pytest.approx(gate.config.min_weight)
+    while gate.phase != "hold":
+        _walk(gate, 0.0, DT)
+    _walk(gate, 0.0, DT, TRIPPING["tilt"], 0)
+    assert gate.last_trip == "tilt" and gate.boldness == pytest.approx(1.0 - gate.config.bold_cost)
+    probes = gate.probes
+    while gate.probes == probes:
+        _walk(gate, 0.0, DT)
+    assert gate.probe_weight == pytest.approx(gate.cpg_weight - gate.config.depth(1.0 - gate.config.bold_cost))
+    assert gate.probe_weight > gate.config.min_weight + 0.05
+
+
+def test_an_actor_that_walks_only_when_it_holds_most_control_earns_it():
+    """Its probes at 0.5 are slow; it walks at the CPG's speed only at blend weights <= 0.35. Deeper
+    probes find that, so it earns competence (depth by competence alone never went deeper than 0.5)."""
+    gate = _fast_gate()
+    rng = np.random.default_rng(0)
+    cpg = np.sin(np.arange(12))
+    b = gate.blend_weight
+    for k in range(int(60.0 / DT)):
+        speed = V_CPG * (b if b > 0.35 else 1.1) * (0.3 if 0.35 < b < 0.8 else 1.0)
+        gate.step(_state(k * DT), speed, cpg, rng.normal(0, 1e-3, 12))
+        b = gate.blend_weight
+    assert gate.competence > 0.5 and gate.cpg_weight < 0.7
 
 
 def test_probe_parameters_are_checked():

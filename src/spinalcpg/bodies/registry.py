@@ -33,6 +33,9 @@ class Robot:
         env_id: its Gymnasium id (registered by ``import spinalcpg``).
         profile_genes: profile fields that evolution searches by default.
         scale_genes: joint-scale fields that ``evolve --joint-scales`` adds.
+        righting: its roll-over program for the righting reflex, as plain numbers:
+            ``(period_s, reach, tuck x 6, push x 6)`` (see
+            :class:`~spinalcpg.reflexes.righting.RightingGains`); empty for the reflex's defaults.
     """
 
     name: str
@@ -44,6 +47,7 @@ class Robot:
     env_id: str
     profile_genes: tuple[GeneSpec, ...] = ()
     scale_genes: tuple[GeneSpec, ...] = ()
+    righting: tuple[float, ...] = ()
 
     def _attr(self, name: str):
         return getattr(importlib.import_module(self.module), name)
@@ -73,6 +77,13 @@ ROBOTS: dict[str, Robot] = {
             spec_function="go2_spec", env_id="spinalcpg/Go2-v0",
             profile_genes=(("kp", 20.0, 200.0), ("kd", 0.2, 6.0)),
             scale_genes=(("joint_scale", 0.3, 1.0, 1), ("joint_scale", 0.3, 1.0, 2)),
+            # the roll-over program found by `spinalcpg righting --robot go2 --generations 30 --popsize 12
+            # --starts 16` (seeds 1000-1015), refined by `... --generations 12 --popsize 10 --starts 40
+            # --sigma 0.15` (seeds 1000-1039); README, "Righting"
+            righting=(4.5, 2.196,  # reach, period_s
+                      4.378, -0.232, 2.424, 3.773, 1.482, 2.601,  # back
+                      -2.343, 0.438, 2.646, -3.866, 2.065, 4.036,  # side
+                      3.905, -3.977, -3.982, 4.478, -3.643, -1.6),  # rock
         ),
         Robot(
             name="dm-quadruped",

@@ -47,6 +47,7 @@ class Walker:
         abd_slot: slot index, or None (no abduction channel).
         weight_n: the robot's weight (N).
         cpg: the CPG (its phases and duty factor).
+        robot: the robot's registry name (its own programs: the righting reflex's).
         height_m: the trunk's standing height above the feet (m).
         abd_roll_axis: per leg (FL, FR, RL, RR), the component along the trunk's forward (+x, roll)
             axis of the abduction joint's axis (1 for a hinge about +x), or None where the abduction
@@ -61,6 +62,7 @@ class Walker:
     abd_slot: int | None
     weight_n: float
     cpg: SpinalCPG
+    robot: str = ""
     height_m: float = 0.3
     abd_roll_axis: np.ndarray | None = None
 
@@ -78,7 +80,7 @@ class Walker:
             if abd is not None:  # joint layout: the reported joints are the commanded ones, in order
                 axis = body.joint_axes()[np.arange(N_LEGS) * per_leg + abd, 0]
         return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg,
-                   body.standing_height, axis)
+                   body.name, body.standing_height, axis)
 
     def slot(self, slot: int) -> np.ndarray:
         """Command indices of ``slot`` on the four legs (FL, FR, RL, RR)."""
