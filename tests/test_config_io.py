@@ -126,3 +126,17 @@ def test_missing_file(tmp_path):
     with pytest.raises(ValueError, match="cannot read") as info:
         load_cpg_config(tmp_path / "nope.json")
     assert "nope.json" in str(info.value)
+
+
+def test_a_file_written_before_a_later_field_loads_it_at_its_neutral_default(tmp_path):
+    path = tmp_path / "old.json"
+    save_cpg_config(path, SpinalCPGConfig(steering_amp_relief=0.3))
+    doc = json.loads(path.read_text())
+    del doc["config"]["steering_amp_relief"]  # as files written before the field existed
+    path.write_text(json.dumps(doc))
+    config, _ = load_cpg_config(path)
+    assert config.steering_amp_relief == 0.0
+    doc["config"]["steering_amp_relief"] = 1.5
+    path.write_text(json.dumps(doc))
+    with pytest.raises(ValueError, match="steering_amp_relief"):
+        load_cpg_config(path)

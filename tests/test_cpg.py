@@ -258,3 +258,13 @@ def test_a_copied_batch_of_cpgs_is_independent():
     np.testing.assert_array_equal(twin.compute(0.01), batch.compute(0.01))
     twin.compute(0.01)  # one step ahead now
     assert not np.array_equal(twin.compute(0.01), batch.compute(0.01))
+
+
+@pytest.mark.parametrize("steering", [-1.0, -0.5, 0.0, 0.7])
+def test_steering_amp_relief_shortens_every_stride_in_proportion_to_the_turn(steering):
+    relieved = SpinalCPG(12, 3, SpinalCPGConfig(steering_amp_relief=0.5))
+    plain = SpinalCPG(12, 3, SpinalCPGConfig())
+    for _ in range(50):
+        a = relieved.compute(0.01, steering=steering)
+        b = plain.compute(0.01, steering=steering, amp_scale=1.0 - 0.5 * abs(steering))
+    np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-15)

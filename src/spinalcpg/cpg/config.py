@@ -54,7 +54,7 @@ class SpinalCPGConfig:
         knee_stance_mult: knee gain while the knee term is negative (extending)
             [-, [0, 3]]; default 1.
 
-    Amplitude pipeline: ``a = (base + (max - base) m) (0.7 + 0.6 arousal) amp_scale``
+    Amplitude pipeline: ``a = (base + (max - base) m) (0.7 + 0.6 arousal) amp_scale (1 - relief |steering|)``
         base_amplitude: amplitude at birth [-, [0, 2]]; default 0.30.
         max_amplitude: amplitude when mature, >= base_amplitude [-, [0, 2]]; default 0.70.
         maturation_steps: steps over which m ramps 0 -> 1 [steps, >= 0]; default 5000.
@@ -65,6 +65,10 @@ class SpinalCPGConfig:
             default 0.3.
         steering_abd_gain: amplitude of the stance-phase lateral foot sweep that
             yaws the trunk, per unit steering [-, [0, 1]]; default 0.3.
+        steering_amp_relief: the amplitude is multiplied by ``1 - relief x |steering|``:
+            a turn shortens every stride, as animals slow into a tight turn [-, [0, 0.9]];
+            default 0 (none; the evolved Go2 trot ships 0.15: without it that fast trot falls in
+            held turns).
         (0.3 and 0.3 turn both robots, walking and trotting, with a yaw rate that
         falls strictly from steering -1 to +1 and no falls; measured by
         ``benchmarks/bench_steering.py``.)
@@ -94,6 +98,7 @@ class SpinalCPGConfig:
     maturation_steps: int = param(5000, "steps", 0, 10**12, "maturation ramp", integer=True)
     steering_stride_gain: float = param(0.3, "-", 0.0, 1.0, "stride asymmetry per steering")
     steering_abd_gain: float = param(0.3, "-", 0.0, 1.0, "lateral sweep per steering")
+    steering_amp_relief: float = param(0.0, "-", 0.0, 0.9, "amplitude shortened per unit |steering|")
     cpg_weight_start: float = param(0.8, "-", 0.0, 1.0, "CPG weight at step 0")
     cpg_weight_end: float = param(0.2, "-", 0.0, 1.0, "CPG weight after the fade")
     cpg_weight_fade_steps: int = param(200000, "steps", 0, 10**12, "CPG weight fade", integer=True)

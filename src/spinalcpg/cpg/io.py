@@ -35,7 +35,8 @@ skill_weights       metadata; only ``{"walk": w}`` is accepted (spinalcpg has on
 _comment            metadata
 =================== ==================================================================
 
-All physical fields are required. Any problem (missing file, bad JSON, unknown
+All physical fields are required, except those added to the format later, which take their
+default (neutral) value when absent (:data:`LATER_FIELDS`). Any problem (missing file, bad JSON, unknown
 or missing field, wrong type, out-of-range value) raises ``ValueError`` naming
 the file and the field.
 """
@@ -50,6 +51,9 @@ from pathlib import Path
 
 from spinalcpg.atomic import write_json_atomic
 from spinalcpg.cpg.config import SpinalCPGConfig
+
+#: Fields added after the format's first release: absent, they take their default (neutral) value.
+LATER_FIELDS: frozenset[str] = frozenset({"steering_amp_relief"})
 
 FORMAT_NAME = "spinalcpg/cpg_config"
 FORMAT_VERSION = 1
@@ -153,6 +157,8 @@ def _load_ours(path: Path, data: dict) -> tuple[SpinalCPGConfig, dict]:
             raise ValueError(f"{path}: unknown field 'config.{key}'")
     for name in names:
         if name not in cfg:
+            if name in LATER_FIELDS:
+                continue
             raise ValueError(f"{path}: field 'config.{name}' is missing")
         _check_type(path, f"config.{name}", cfg[name], name)
     return _build(path, cfg, "config."), metadata

@@ -262,6 +262,8 @@ class BatchedSpinalCPG:
         table.fill()
         self.steps += 1
         amplitude = c.amplitude(self.steps) * (0.7 + 0.6 * arousal) * amp_scale
+        if c.steering_amp_relief:
+            amplitude = amplitude * (1.0 - c.steering_amp_relief * abs(steering))
         cmap = self._maps[tendons]
         if amplitude.__class__ is float and steering.__class__ is float:
             key = (amplitude, steering, tendons)
