@@ -24,7 +24,8 @@ from spinalcpg.atomic import save_figure
 from spinalcpg.brainstem.heading import steady_turn
 from spinalcpg.presets import velocity_map
 from spinalcpg.progress import progress_bar
-from spinalcpg.tasks.walk import Conditions, run_walk, walker_for
+from spinalcpg.sim.conditions import Conditions, run_walk
+from spinalcpg.tasks.walk import walker_for
 
 #: Go2 commands of the issue: speeds (m/s, the top speed added), yaw rates at 1 m/s (deg/s).
 GO2_SPEEDS = (0.3, 0.6, 1.0, 1.5, 2.0, 2.5)
