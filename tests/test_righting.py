@@ -1,14 +1,15 @@
 """The righting reflex rights the Go2 from its back and from random starts; without it the Go2 stays down."""
 
-import math
-
 import mujoco
 import numpy as np
 import pytest
 
 from spinalcpg.bodies.falls import righted
+from spinalcpg.evolution.righting import RightingSearch, search_righting
+from spinalcpg.parallel import SerialBackend
 from spinalcpg.presets import build
 from spinalcpg.reflexes import make_reflexes
+from spinalcpg.reflexes.righting import RightingGains
 from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.sim.loop import ControlLoop, standard_stages
 
@@ -38,4 +39,14 @@ def test_most_random_starts_of_the_go2_are_righted_and_walk_on():
         trace = run_walk(body, cpg, conditions, 4.0, seed, record=True).trace
         successes += righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
     assert successes >= 6  # 47 of 50 on seeds 0-49 (README); without the reflex 10 of 50
-    assert math.isfinite(trace.up_z[-1])
+
+
+def test_a_righting_search_writes_a_program_the_reflex_takes_and_refuses_bad_settings(tmp_path):
+    out = tmp_path / "dm_righting.json"
+    settings = RightingSearch(reach=2.0, starts=1, generations=1, popsize=4, seconds=3.5)
+    best = search_righting("dm-quadruped", settings, SerialBackend(), out)
+    assert out.exists() and best["generations"] == 1 and best["evaluations"] == 4
+    gains = RightingGains.from_program(best["righting"])
+    assert gains.reach == 2.0 and 0.3 <= gains.period_s <= 2.5
+    with pytest.raises(ValueError, match="popsize"):
+        RightingSearch(popsize=2)

@@ -47,7 +47,8 @@ class RightingSearch:
 
     Attributes:
         reach: the program's largest ``|command|`` [-, [1, MAX_REACH]]; the poses' genes lie in
-            ``[-reach, reach]``. Default 4.5 (the Go2's joints' range from its standing pose).
+            ``[-reach, reach]``. Default 4.5 (on the Go2: the abduction's whole range, and the thighs swung
+            round over the back).
         starts: random starts per evaluation [-, [1, 1000]]; default 16.
         seed: the first start's seed [-, [0, 1e9]]; default 1000 (away from the table's 0..49).
         seconds: each start's run [s, (RIGHTING_DEADLINE_S, 60]]; default 4.
