@@ -7,7 +7,7 @@ from the robot's back at all.
    Success is the robustness table's rule (:func:`spinalcpg.bodies.falls.righted`: upright within
    3 s, not fallen after); the table itself uses seeds 0-49.
 2. Reach from its back: the robot laid on its back (rolled half a turn) holds every pose with each
-   command slot at -R, 0 or +R (R = ``--reach``: far enough to reach each joint's range limit) for
+   command slot at -R, 0 or +R (R: far enough to reach each actuator's range ends, :func:`full_reach`) for
    1 s; prints the largest total foot force seen (N). 0 means no foot touches the ground from the
    back in any such pose: a roll-over then cannot push with the feet.
 
@@ -28,10 +28,18 @@ from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.reflexes.righting import MAX_REACH
 from spinalcpg.tasks.robustness import evaluate
 
-#: The command reach that covers every joint's range from the standing pose, per robot.
-FULL_REACH: dict[str, float] = {"go2": 6.1, "dm-quadruped": 2.0, "ant": 1.2}
 #: Physics time each pose is held in the reach test (s).
 HOLD_S: float = 1.0
+
+
+def full_reach(body) -> float:
+    """The command reach that takes every actuator to both ends of its control range: per actuator, the
+    farther end's distance from the standing control (``_bias``) over its largest command gain, the
+    largest over actuators, at most :data:`MAX_REACH`."""
+    gain = np.abs(body._mix).max(axis=1)
+    low, high = body.model.actuator_ctrlrange.T
+    ends = np.maximum(np.abs(low - body._bias), np.abs(high - body._bias))
+    return min(float((ends / gain).max()), MAX_REACH)
 
 
 def largest_foot_force_on_its_back(robot: str, reach: float) -> float:
@@ -67,10 +75,10 @@ def main() -> None:
             righted = sum(r["success"] for r in runs)
             print(f"  {robot:<13s} reflexes {label:<8s} righted {righted:>3d}/{len(runs)}  "
                   f"mean speed {np.mean([r['speed_mps'] for r in runs]):.2f} m/s")
-        reach = min(FULL_REACH[robot], MAX_REACH)
-        weight = build(robot)[0].mass * 9.81
+        body = build(robot)[0]
+        reach, weight = full_reach(body), body.mass * 9.81
         force = largest_foot_force_on_its_back(robot, reach)
-        print(f"  {robot:<13s} on its back, every pose at -{reach:g}/0/+{reach:g}: largest foot force "
+        print(f"  {robot:<13s} on its back, every pose at -{reach:.2f}/0/+{reach:.2f}: largest foot force "
               f"{force:.1f} N (weight {weight:.1f} N)")
 
 

@@ -34,8 +34,8 @@ class Robot:
         profile_genes: profile fields that evolution searches by default.
         scale_genes: joint-scale fields that ``evolve --joint-scales`` adds.
         righting: its roll-over program for the righting reflex, as plain numbers:
-            ``(period_s, reach, tuck x 6, push x 6)`` (see
-            :class:`~spinalcpg.reflexes.righting.RightingGains`); empty for the reflex's defaults.
+            ``(reach, period_s, back x 6, side x 6, rock x 6)`` (see
+            :meth:`~spinalcpg.reflexes.righting.RightingGains.from_program`); empty for the reflex's defaults.
     """
 
     name: str

@@ -2,7 +2,7 @@
 
 From random starts (a uniformly random orientation, dropped, as dm_control's tasks
 start) on the robot's shipped trot with the default reflexes, CMA-ES searches the
-program of :mod:`spinalcpg.reflexes.righting` (a period and two poses) that rights
+program of :mod:`spinalcpg.reflexes.righting` (a period and three poses) that rights
 the most starts within 3 s (:mod:`spinalcpg.evolution.righting`). The best program
 so far is written to ``--out`` after every generation; put its ``righting`` numbers
 into the robot's registry entry (``spinalcpg/bodies/registry.py``) to make it the
@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import argparse
 
-from spinalcpg.bodies import ROBOTS
+from spinalcpg.bodies import ROBOTS, get_robot
 from spinalcpg.cli.common import check_outputs
 from spinalcpg.evolution.righting import RightingSearch, search_righting
 from spinalcpg.parallel import BACKENDS, make_backend
@@ -46,8 +46,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     settings = RightingSearch(reach=args.reach, starts=args.starts, seed=args.seed, seconds=args.seconds,
                               generations=args.generations, popsize=args.popsize, sigma=args.sigma)
-    if args.robot not in ROBOTS:
-        raise ValueError(f"--robot must be one of {list(ROBOTS)}, got {args.robot!r}")
+    get_robot(args.robot)  # an unknown robot is refused, naming the registered ones, before anything runs
     check_outputs(args, out=(".json",))
     backend = make_backend(args.backend, args.workers, args.address)
     try:
