@@ -3,13 +3,13 @@
 For each robot and gait (:data:`spinalcpg.cpg.gaits.GAITS`) the default config
 (a shipped config of that gait, or the robot's trot with the gait's offsets, as
 ``spinalcpg walk --gait G`` takes it) walks ``--seeds`` seeds x ``--seconds`` s
-open loop. The table gives the mean forward speed (m/s), falls, the footfall
+with ``--reflexes`` (default: the default set, as ``spinalcpg walk``). The table gives the mean forward speed (m/s), falls, the footfall
 lags behind front-left measured from the foot contacts (cycles; FR, RL, RR;
 :mod:`spinalcpg.sim.footfalls`, circular mean over seeds) against the gait's,
 and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
 a lag error <= 0.1 for every gait on every robot.
 
-    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20]
+    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20] [--reflexes none]
 """
 
 from __future__ import annotations
@@ -22,8 +22,8 @@ from spinalcpg.bodies import ROBOTS
 from spinalcpg.cpg.gaits import GAITS
 from spinalcpg.presets import build
 from spinalcpg.progress import progress_bar
+from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.sim.footfalls import expected_lags, footfall_lags, lag_error, period_from_phases
-from spinalcpg.sim.rollout import run_rollout
 
 #: The issue's targets.
 MIN_SPEED_MPS = 0.5
@@ -44,7 +44,9 @@ def main() -> None:
     parser.add_argument("--gaits", nargs="+", default=list(GAITS), choices=list(GAITS))
     parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
     parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
+    parser.add_argument("--reflexes", default="default", help="default (default), all, none or names")
     args = parser.parse_args()
+    conditions = Conditions(reflexes=args.reflexes)
     rows = []
     with progress_bar(total=len(args.robots) * len(args.gaits) * args.seeds, desc="gaits", unit="run") as bar:
         for robot in args.robots:
@@ -52,7 +54,7 @@ def main() -> None:
                 body, cpg, source = build(robot, gait)
                 speeds, falls, lags = [], 0, []
                 for seed in range(args.seeds):
-                    result = run_rollout(body, cpg, args.seconds, seed, perturbation=0.5, record=True)
+                    result = run_walk(body, cpg, conditions, args.seconds, seed, perturbation=0.5, record=True)
                     trace = result.trace
                     speeds.append(result.mean_forward_speed_mps)
                     falls += result.falls
@@ -62,7 +64,7 @@ def main() -> None:
                 mean_lags = _circular_mean(np.array(lags))
                 rows.append((robot, gait, source, float(np.mean(speeds)), falls, mean_lags,
                              lag_error(mean_lags, GAITS[gait])))
-    print(f"gait table: {args.seeds} seeds x {args.seconds:g} s, open loop, perturbation 0.5; "
+    print(f"gait table: {args.seeds} seeds x {args.seconds:g} s, reflexes {args.reflexes}, perturbation 0.5; "
           f"targets >= {MIN_SPEED_MPS} m/s, 0 falls, lag error <= {MAX_LAG_ERROR} cycle")
     print(f"{'robot':<14}{'gait':<8}{'speed':>7}{'falls':>6}  {'lags FR RL RR (want)':<34}{'error':>6}  ok  config")
     for robot, gait, source, speed, falls, lags, error in rows:

@@ -17,7 +17,7 @@ from spinalcpg.bodies.base import (
 )
 from spinalcpg.brainstem.ball_chaser import BallBrake, BallChaser  # noqa: E402
 from spinalcpg.cli import main  # noqa: E402
-from spinalcpg.presets import default_config, maneuvering_variant  # noqa: E402
+from spinalcpg.presets import default_config  # noqa: E402
 from spinalcpg.scenes.builder import (  # noqa: E402
     BALL_BODY,
     BALL_MASS_KG,
@@ -117,6 +117,6 @@ def test_go2_reaches_a_ball_and_brakes_by_it(tmp_path, capsys):
 
 
 def test_without_the_brake_the_go2_runs_the_ball_over():
-    config, meta = default_config("go2", "trot", maneuvering_variant("go2"))  # what `fetch` runs
+    config, meta = default_config("go2", "trot")  # what `fetch` runs
     result = run_fetch("go2", (3.0, 0.0), config, seconds=5.0, brake=False, body_profile=meta.get("body_profile"))
     assert result.reached and result.ball_pushed_m > 1.0 and not result.brake

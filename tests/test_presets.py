@@ -27,7 +27,7 @@ def test_every_robot_ships_a_trot_with_provenance_and_its_body_profile():
         make_body(robot, profile=meta["body_profile"])  # and the profile is valid
 
 
-def test_fetch_and_learn_prefer_the_maneuvering_variant_where_shipped():
+def test_learn_prefers_the_maneuvering_variant_where_shipped():
     assert maneuvering_variant("go2") == MANEUVERING_VARIANT
     assert maneuvering_variant("go2", "walk") == MANEUVERING_VARIANT  # derived from its trot
     assert maneuvering_variant("dm-quadruped") is None

@@ -14,12 +14,13 @@ from spinalcpg.presets import maneuvering_variant
 from spinalcpg.sim.metrics import RolloutResult
 
 
-def add_robot_options(parser: argparse.ArgumentParser, seconds: float) -> None:
-    """--robot, --gait, --config, --seconds, --seed, --perturbation, --json."""
+def add_robot_options(parser: argparse.ArgumentParser, seconds: float, auto_gait: bool = False) -> None:
+    """--robot, --gait, --config, --seconds, --seed, --perturbation, --json (``auto_gait``: --gait auto too)."""
     parser.add_argument("--robot", default="go2", help=f"one of {', '.join(ROBOTS)} (default go2)")
     parser.add_argument(
         "--gait", default=None,
-        help=f"one of {', '.join(GAITS)} (default: the config's; trot for shipped configs)",
+        help=f"one of {', '.join(GAITS)}{', or auto (the speed chooses; needs --speed)' if auto_gait else ''} "
+             f"(default: the config's; trot for shipped configs)",
     )
     parser.add_argument("--config", default=None, metavar="FILE",
                         help="cpg_config.json to use instead of the shipped one for the robot and gait")

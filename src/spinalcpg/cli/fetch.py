@@ -6,6 +6,8 @@ the CPG's amplitude with the proximity brake as the ball nears (``--no-brake``:
 full amplitude all the way, for comparison). The run lasts ``--seconds``
 (default 30) whatever happens, so the push counts what the robot did after it
 arrived. Distances are from the trunk's centre to the ball's nearest side.
+It runs the robot's default config (the evolved trot on the Go2) with the default
+reflexes, as ``spinalcpg walk`` does.
 """
 
 from __future__ import annotations
@@ -13,7 +15,7 @@ from __future__ import annotations
 import argparse
 
 from spinalcpg.bodies.base import parse_ball_xy
-from spinalcpg.cli.common import IMAGE_SUFFIXES, add_robot_options, check_outputs, maneuvering_variant_for, write_json
+from spinalcpg.cli.common import IMAGE_SUFFIXES, add_robot_options, check_outputs, write_json
 from spinalcpg.presets import resolve_config
 from spinalcpg.tasks.fetch import FETCH_SECONDS, REACH_M, FetchResult, run_fetch
 
@@ -36,6 +38,8 @@ def add_parser(sub) -> None:
                    help="where the ball rests (m, world; the robot starts at the origin facing +x); "
                         "e.g. --ball -3,2")
     p.add_argument("--no-brake", action="store_true", help="walk at full amplitude (no proximity brake)")
+    p.add_argument("--reflexes", default="default",
+                   help="default (default), all, none, or reflex names joined by commas")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="gait diagram and traces of the run")
     p.set_defaults(run=run)
 
@@ -43,11 +47,10 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     ball_xy = parse_ball_xy(args.ball, name="--ball")
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES)
-    variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
-    config, meta, source = resolve_config(args.robot, args.gait, args.config, variant)
+    config, meta, source = resolve_config(args.robot, args.gait, args.config, args.variant)
     result = run_fetch(args.robot, ball_xy, config, seed=args.seed, seconds=args.seconds,
                        brake=not args.no_brake, body_profile=meta.get("body_profile"),
-                       perturbation=args.perturbation, record=args.plot is not None,
+                       perturbation=args.perturbation, reflexes=args.reflexes, record=args.plot is not None,
                        progress=args.seconds >= 60.0)
     gait = args.gait or "trot"
     x, y = result.ball_start_xy

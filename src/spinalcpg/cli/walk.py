@@ -7,6 +7,10 @@ configuration and the default reflexes. The condition options (``--terrain``,
 [--yaw-rate W]`` commands a forward speed (m/s) and a yaw rate (deg/s, + counter-
 clockwise), followed with the config's calibrated velocity map (``spinalcpg calibrate``);
 the summary then adds the steady speed and yaw rate reached (after ``--settle`` s).
+With ``--gait auto`` the speed chooses the gait as animals do (walk, trot, gallop at
+Froude-number speeds, with hysteresis; the robot's shipped gait configs and their maps);
+``--gait-sequence walk,trot,pace`` changes gait every ``--gait-every`` s. Either way a
+change morphs the CPG into the next gait's config over 1 s.
 """
 
 from __future__ import annotations
@@ -28,7 +32,8 @@ from spinalcpg.cli.common import (
     write_json,
 )
 from spinalcpg.params import check_number
-from spinalcpg.presets import velocity_map
+from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.presets import gait_repertoire, velocity_map
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.conditions import run_walk
 from spinalcpg.tasks.walk import walker_for
@@ -36,12 +41,16 @@ from spinalcpg.viz.video import VIDEO_SUFFIXES
 
 #: With --speed, the steady state is measured after this (s).
 TRACKING_SETTLE_S = 5.0
+#: With --gait-sequence, seconds in each gait by default.
+GAIT_EVERY_S = 5.0
+#: The --gait value that lets the speed choose the gait.
+AUTO = "auto"
 
 
 def add_parser(sub) -> None:
     p = sub.add_parser("walk", help="walk a robot with the CPG and print a summary",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    add_robot_options(p, seconds=20.0)
+    add_robot_options(p, seconds=20.0, auto_gait=True)
     add_condition_options(p)
     p.add_argument("--steering", type=float, default=0.0, help="-1..1, + turns right (default 0)")
     p.add_argument("--speed", type=float, default=None, metavar="V",
@@ -50,6 +59,11 @@ def add_parser(sub) -> None:
                    help="with --speed: commanded yaw rate (deg/s, -360..360, + counter-clockwise = left; default 0)")
     p.add_argument("--settle", type=float, default=TRACKING_SETTLE_S, metavar="S",
                    help=f"with --speed: the steady state is measured after S s (default {TRACKING_SETTLE_S:g})")
+    p.add_argument("--gait-sequence", default=None, metavar="G,G,...",
+                   help=f"change gait every --gait-every s through these ({', '.join(GAITS)}; the robot's shipped "
+                        f"configs for its body), starting in the first")
+    p.add_argument("--gait-every", type=float, default=GAIT_EVERY_S, metavar="S",
+                   help=f"with --gait-sequence: seconds in each gait (default {GAIT_EVERY_S:g})")
     p.add_argument("--seeds", type=int, default=1,
                    help="run seeds seed .. seed+N-1 and report mean +- sd (default 1)")
     p.add_argument("--plot", default=None, metavar="FILE.png", help="gait diagram and traces")
@@ -69,8 +83,21 @@ def run(args) -> int:
     if commanded:
         check_number("--settle", args.settle, 0.0, args.seconds - 1.0, unit="s")
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES, video=VIDEO_SUFFIXES)
-    body, cpg, source = walker_for(args.robot, conditions, args.seed, args.gait, args.config, args.variant)
-    velocity = velocity_map(args.robot, args.gait, args.config, args.variant) if commanded else None
+    schedule = _gait_schedule(args)
+    auto = args.gait == AUTO
+    if auto and not commanded:
+        raise ValueError("--gait auto chooses the gait by the commanded speed: give --speed")
+    if (auto or schedule) and args.config is not None:
+        raise ValueError("--gait auto and --gait-sequence use the robot's shipped gait configs: drop --config")
+    gait = None if auto else (schedule[0][1] if schedule else args.gait)
+    body, cpg, source = walker_for(args.robot, conditions, args.seed, gait, args.config, args.variant)
+    repertoire = gait_repertoire(args.robot, body.standing_height, args.variant) if auto or schedule else None
+    if schedule:
+        missing = sorted({g for _, g in schedule} - set(repertoire.configs))
+        if missing:
+            raise ValueError(f"--gait-sequence: {args.robot} ships no config of {missing} for its body "
+                             f"(it has {sorted(repertoire.configs)})")
+    velocity = velocity_map(args.robot, gait, args.config, args.variant) if commanded and not auto else None
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
         from spinalcpg.viz.video import VideoRecorder, parse_resolution
@@ -86,15 +113,16 @@ def run(args) -> int:
         for seed in seeds:
             first = seed == args.seed
             if not first and not conditions.scene(seed).is_plain:  # a terrain of this seed
-                body, cpg, _ = walker_for(args.robot, conditions, seed, args.gait, args.config, args.variant)
+                body, cpg, _ = walker_for(args.robot, conditions, seed, gait, args.config, args.variant)
             results.append(run_walk(
                 body, cpg, conditions, args.seconds, seed,
                 perturbation=args.perturbation,
                 record=(args.plot is not None and first) or commanded,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
                 on_step=video if first else None, velocity=velocity,
+                repertoire=repertoire, gait_schedule=schedule or None,
             ))
-    gait = args.gait or "trot"
+    gait = args.gait_sequence if schedule else (args.gait or "trot")
     title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "
              f"seed{'s' if args.seeds > 1 else ''} {args.seed}"
              f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}\n"
@@ -125,3 +153,17 @@ def run(args) -> int:
             doc["runs"] = [result_json(r) for r in results]
         write_json(args.json, doc)
     return 0
+
+
+def _gait_schedule(args) -> list[tuple[float, str]]:
+    """``(time s, gait)`` of ``--gait-sequence`` (empty without it); ValueError naming the option."""
+    if args.gait_sequence is None:
+        return []
+    if args.gait is not None:
+        raise ValueError("--gait-sequence names the gaits itself: drop --gait")
+    check_number("--gait-every", args.gait_every, 0.0, 1e6, open_low=True, unit="s")
+    gaits = [g.strip() for g in args.gait_sequence.split(",")]
+    unknown = [g for g in gaits if g not in GAITS]
+    if unknown or not gaits:
+        raise ValueError(f"--gait-sequence must be gaits of {list(GAITS)} joined by commas, got {args.gait_sequence!r}")
+    return [(i * args.gait_every, g) for i, g in enumerate(gaits)]

@@ -14,6 +14,7 @@ and the value. The config is frozen: derive a changed one with
 
 from __future__ import annotations
 
+import dataclasses
 import math
 from dataclasses import dataclass
 
@@ -137,3 +138,34 @@ def parameter_table() -> list[tuple[str, str, object, str]]:
     rows = [(name, unit, default, bounds) for name, unit, default, bounds, _ in param_table(SpinalCPGConfig)]
     rows.insert(1, ("phase_offsets", "cycles", SpinalCPGConfig.phase_offsets, "each in [0, 1)"))  # field order
     return rows
+
+
+def blend_configs(start: SpinalCPGConfig, target: SpinalCPGConfig, progress: float,
+                  phase_offsets: tuple[float, ...] | None = None) -> SpinalCPGConfig:
+    """The config ``progress`` of the way from ``start`` to ``target`` (a gait morph's midpoint).
+
+    Every numeric field moves linearly (integer fields rounded); ``phase_offsets`` are not
+    interpolated here (an offset moves the shortest way round the circle, which the CPG's
+    :meth:`~spinalcpg.cpg.network.BatchedSpinalCPG.set_config` does): the result takes
+    ``phase_offsets`` if given, else ``target``'s from ``progress`` 1 and ``start``'s before.
+
+    Args:
+        start, target: the two configs.
+        progress: [0, 1]; 0 gives ``start``'s fields, 1 ``target``'s.
+        phase_offsets: the offsets of the result (cycles), or None.
+
+    Raises:
+        ValueError: if ``progress`` is not a number in [0, 1].
+    """
+    if not (isinstance(progress, (int, float)) and 0.0 <= progress <= 1.0):
+        raise ValueError(f"progress must be a number in [0, 1], got {progress!r}")
+    fields = {}
+    for f in dataclasses.fields(SpinalCPGConfig):
+        if f.name == "phase_offsets":
+            continue
+        a, b = getattr(start, f.name), getattr(target, f.name)
+        value = a + (b - a) * progress
+        fields[f.name] = round(value) if isinstance(a, int) else value
+    if phase_offsets is None:
+        phase_offsets = target.phase_offsets if progress >= 1.0 else start.phase_offsets
+    return SpinalCPGConfig(phase_offsets=tuple(phase_offsets), **fields)

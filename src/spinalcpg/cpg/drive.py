@@ -16,12 +16,17 @@ class Drive:
         amp_scale: amplitude multiplier [0, 2] (the proximity brake sets it).
         freq_scale: frequency multiplier [0, 3].
         arousal: [0, 1]; 0.5 is neutral.
+        gait: the gait to walk in, a name of the loop's gait repertoire
+            (:class:`~spinalcpg.sim.loop.CPGStage`); a change morphs the CPG into that
+            gait's config (:meth:`~spinalcpg.cpg.network.BatchedSpinalCPG.set_config`).
+            None (default) keeps the current one.
     """
 
     steering: float = 0.0
     amp_scale: float = 1.0
     freq_scale: float = 1.0
     arousal: float = 0.5
+    gait: str | None = None
 
 
 @dataclass(frozen=True)

@@ -33,6 +33,10 @@ GAITS: dict[str, tuple[float, float, float, float]] = {
     "gallop": (0.0, 0.1, 0.6, 0.5),
 }
 
+#: Time a gait change takes by default (s): a stride or more of every gait, as animals
+#: change gait over one to two strides.
+GAIT_TRANSITION_S: float = 1.0
+
 
 def gait_offsets(gait: str | Sequence[float]) -> np.ndarray:
     """Phase offsets (fractions of a cycle, shape (4,), in [0, 1)) for a gait.

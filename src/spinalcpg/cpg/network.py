@@ -31,7 +31,7 @@ from os import PathLike
 import numpy as np
 
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
-from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.config import SpinalCPGConfig, blend_configs
 from spinalcpg.cpg.drive import Drive, Feedback
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
@@ -95,19 +95,32 @@ class BatchedSpinalCPG:
         self.n_robots = int(n_robots)
         self.n_actuators = int(n_actuators)
         self.joints_per_leg = int(joints_per_leg)
-        self.config = config or SpinalCPGConfig()
         self.dtype = check_dtype(dtype)
-        self._waves = waveform_map(self.config, shifted_terms(self.joints_per_leg))
-        self._maps = {False: command_map(self.config, self.joints_per_leg, False)}
+        self.home_config = config or SpinalCPGConfig()
+        self._install(self.home_config)
+        self.reset()
+
+    def _install(self, config: SpinalCPGConfig) -> None:
+        """Make ``config`` the one the pattern is read with (its maps and table), keeping the phases."""
+        phasors = self._table.phasors() if hasattr(self, "_table") else None
+        self.config = config
+        self._waves = waveform_map(config, shifted_terms(self.joints_per_leg))
+        self._maps = {False: command_map(config, self.joints_per_leg, False)}
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
-            self._maps[True] = command_map(self.config, len(TENDON_CHANNELS), True)
+            self._maps[True] = command_map(config, len(TENDON_CHANNELS), True)
         rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
         self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
-        self.reset()
+        if phasors is not None:
+            self._table.set_phasors(phasors)
+        self._step_key = self._command_key = None
 
     # -- state ------------------------------------------------------------------------
     def reset(self, phases: np.ndarray | None = None) -> None:
-        """Back to step 0, in the configured gait (or at the given ``(N, 4)`` phases, rad)."""
+        """Back to step 0, in the config the CPG was built with (:attr:`home_config`; a
+        :meth:`set_config` morph is undone), at its gait (or at the given ``(N, 4)`` phases, rad)."""
+        self._morph: tuple[SpinalCPGConfig, SpinalCPGConfig, float, float] | None = None
+        if self.config is not self.home_config:
+            self._install(self.home_config)
         self._set_offsets(np.array(self.config.phase_offsets, dtype=float))
         if phases is None:
             phases = np.tile(TWO_PI * self.offsets, (self.n_robots, 1))
@@ -162,6 +175,25 @@ class BatchedSpinalCPG:
         delta -= delta[0]  # only relative phases matter: leave FL where it is
         delta = np.mod(delta + 0.5, 1.0) - 0.5
         self._transition = (self.offsets.copy(), delta, 0.0, float(transition_s))
+
+    def set_config(self, config: SpinalCPGConfig, transition_s: float = 1.0) -> None:
+        """Morph into another config (another gait's parameters) over ``transition_s`` seconds.
+
+        Every parameter moves from the current config to ``config`` on the raised-cosine
+        schedule of :meth:`set_gait` (:func:`~spinalcpg.cpg.config.blend_configs`), and the
+        offsets with it along the shortest way round the circle, the phases carried along,
+        so no command jumps: each step's change is a ``dt / transition_s`` share of the way.
+        When it ends, the pattern is ``config``'s (its offsets up to a common shift).
+        :meth:`reset` returns to :attr:`home_config`.
+
+        Args:
+            config: the target :class:`~spinalcpg.cpg.config.SpinalCPGConfig`.
+            transition_s: duration (s), >= 0; 0 switches at the next step.
+        """
+        if not isinstance(config, SpinalCPGConfig):
+            raise ValueError(f"config must be a SpinalCPGConfig, got {type(config).__name__}")
+        self.set_gait(config.phase_offsets, transition_s)
+        self._morph = (self.config, config, 0.0, float(transition_s))
 
     # -- stepping ---------------------------------------------------------------------
     def compute(
@@ -241,9 +273,11 @@ class BatchedSpinalCPG:
             freq_scale = self._input("freq_scale", freq_scale, FREQ_SCALE_RANGE)
             amp_scale = self._input("amp_scale", amp_scale, AMP_SCALE_RANGE)
             steering = self._input("steering", steering, STEERING_RANGE)
-        c = self.config
         if self._transition is not None:
             self._step_transition(dt)
+        if self._morph is not None:
+            self._step_morph(dt)
+        c = self.config
         turn = TWO_PI * c.frequency * dt * freq_scale
         per_robot = turn.__class__ is not float
         key = (1.0 if per_robot else turn, c.coupling_strength * dt)
@@ -281,6 +315,14 @@ class BatchedSpinalCPG:
         self.phasors = self.phasors * np.conj(offset_phasors(new_offsets - self.offsets))
         self._set_offsets(new_offsets)
         self._transition = None if elapsed >= duration else (start, delta, elapsed, duration)
+
+    def _step_morph(self, dt: float) -> None:
+        start, target, elapsed, duration = self._morph
+        elapsed = min(elapsed + dt, duration)
+        progress = 1.0 if duration == 0.0 else 0.5 - 0.5 * math.cos(math.pi * elapsed / duration)
+        offsets = tuple(o if o < 1.0 else 0.0 for o in self.offsets.tolist())  # np.mod(-0.0, 1) may round to 1
+        self._install(blend_configs(start, target, progress, offsets))
+        self._morph = None if elapsed >= duration else (start, target, elapsed, duration)
 
     def _input(self, name: str, value, bounds: tuple[float, float]):
         """A scalar or ``(N,)`` input, checked finite and clipped to ``bounds``."""
@@ -341,6 +383,10 @@ class SpinalCPG:
 
     def set_gait(self, gait: str | Sequence[float], transition_s: float = 1.0) -> None:
         self.batch.set_gait(gait, transition_s)
+
+    def set_config(self, config: SpinalCPGConfig, transition_s: float = 1.0) -> None:
+        """Morph into another config over ``transition_s`` s (see :meth:`BatchedSpinalCPG.set_config`)."""
+        self.batch.set_config(config, transition_s)
 
     def compute(self, dt: float, arousal: float = 0.5, freq_scale: float = 1.0,
                 amp_scale: float = 1.0, steering: float = 0.0) -> np.ndarray:

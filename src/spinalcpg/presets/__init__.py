@@ -21,16 +21,17 @@ from importlib import resources
 from pathlib import Path
 
 from spinalcpg.bodies import ROBOTS, MujocoBody, make_body, make_profile
+from spinalcpg.brainstem.gait_choice import GaitLadder, Repertoire
 from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.cpg.config import SpinalCPGConfig
-from spinalcpg.cpg.gaits import gait_offsets
+from spinalcpg.cpg.gaits import GAITS, gait_offsets
 from spinalcpg.cpg.io import load_cpg_config
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.scenes import Scene, make_scene_body
 
-#: The variant ``fetch`` and ``learn`` prefer where a robot ships it: the hand-tuned Go2 trot
-#: (1.66 m/s), which turns and brakes reliably, where the evolved trot was selected for
-#: straight-line speed and efficiency and falls in hard turns.
+#: The variant ``learn`` prefers where a robot ships it: the hand-tuned Go2 trot (1.66 m/s), the
+#: rhythm the spiking actor imitates best (its #14 figures were measured on it). ``fetch`` runs
+#: the default (evolved) trot: with the default reflexes it turns and brakes as reliably.
 MANEUVERING_VARIANT = "handtuned"
 
 
@@ -173,3 +174,38 @@ def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
     """
     body, cpg, _ = build(robot, gait, None, variant, **body_kwargs)
     return body, cpg
+
+
+#: The gaits ``--gait auto`` climbs through, slowest first (those a robot ships, with a velocity map).
+AUTO_GAITS: tuple[str, ...] = ("walk", "trot", "gallop")
+
+
+def gait_repertoire(robot: str, hip_height_m: float, variant: str | None = None,
+                    ladder_gaits: tuple[str, ...] = AUTO_GAITS) -> Repertoire:
+    """The robot's gait repertoire: every gait it ships a config of for the same body.
+
+    A gait's shipped config joins when its ``metadata.body_profile`` is the trot's (the
+    body cannot change gait by changing its servos); the ladder of :class:`GaitLadder` is
+    made of ``ladder_gaits`` that joined and carry a velocity map, changing at the Froude
+    speeds of ``hip_height_m`` (m; the body's :attr:`~spinalcpg.bodies.base.MujocoBody.standing_height`),
+    each moved down to what the slower gait reaches.
+
+    Raises:
+        ValueError: for an unknown robot or variant, or if fewer than one ladder gait has a map.
+    """
+    _, trot_meta = default_config(robot, "trot", variant)
+    configs, maps = {}, {}
+    for gait in GAITS:
+        if preset_path(robot, gait, variant) is None:
+            continue
+        config, meta = default_config(robot, gait, variant)
+        if meta.get("body_profile") != trot_meta.get("body_profile"):
+            continue
+        configs[gait] = config
+        if "velocity_map" in meta:
+            maps[gait] = VelocityMap.from_dict(meta["velocity_map"], f"{robot}_{gait}: metadata.velocity_map")
+    climb = tuple(g for g in ladder_gaits if g in maps)
+    if not climb:
+        raise ValueError(f"robot {robot!r} ships no gait of {list(ladder_gaits)} with a velocity map for its body")
+    ladder = GaitLadder.from_froude(climb, hip_height_m, {g: maps[g].top_speed_mps for g in climb})
+    return Repertoire(configs, maps, ladder)

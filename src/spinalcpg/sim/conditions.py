@@ -11,10 +11,11 @@ disturbances. ``spinalcpg walk``, ``spinalcpg robustness`` and the randomised fi
 
 from __future__ import annotations
 
-from collections.abc import Mapping
+from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
+from spinalcpg.brainstem.gait_choice import GaitSchedule, Repertoire
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
 from spinalcpg.brainstem.velocity_map import VelocityMap
@@ -144,22 +145,33 @@ def parse_conditions(spec: str, reflexes: str | tuple[str, ...] = "default") -> 
 
 def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
              perturbation: float = 0.5, velocity: VelocityMap | None = None,
+             repertoire: Repertoire | None = None, gait_schedule: Sequence[tuple[float, str]] | None = None,
              reflex_gains: Mapping[str, object] | None = None, **rollout_kwargs) -> RolloutResult:
     """One rollout of ``body`` and ``cpg`` (built in ``conditions.scene(seed)``) under ``conditions``.
 
     ``velocity``: the config's velocity map (:func:`spinalcpg.presets.velocity_map`), needed when the
-    conditions command a speed. ``reflex_gains``: gains of some reflexes instead of their defaults
+    conditions command a speed, unless ``repertoire`` (:func:`spinalcpg.presets.gait_repertoire`) is
+    given: then the gait follows the commanded speed (``--gait auto``,
+    :class:`~spinalcpg.brainstem.gait_choice.AutoGaitController`). ``gait_schedule``: ``(time s, gait)``
+    changes of gait over the walk (:class:`~spinalcpg.brainstem.gait_choice.GaitSchedule`; the gaits
+    from ``repertoire``). ``reflex_gains``: gains of some reflexes instead of their defaults
     (:func:`~spinalcpg.reflexes.make_reflexes`). ``rollout_kwargs`` go to
     :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
+    if (gait_schedule is not None or (conditions.speed_mps is not None and velocity is None)) and repertoire is None:
+        raise ValueError("repertoire: a gait schedule or a speed command without a velocity map needs the "
+                         "robot's gait repertoire (presets.gait_repertoire)")
     if conditions.speed_mps is not None:
         if velocity is None:
-            raise ValueError("velocity: a speed command needs the config's velocity map (presets.velocity_map)")
-        drive = VelocityController(velocity, conditions.speed_mps, conditions.yaw_rate_dps)
+            drive = repertoire.controller(conditions.speed_mps, conditions.yaw_rate_dps)
+        else:
+            drive = VelocityController(velocity, conditions.speed_mps, conditions.yaw_rate_dps)
     else:
         drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
+    if gait_schedule is not None:
+        drive = GaitSchedule(gait_schedule, drive)
     return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
-                       descending=drive,
+                       descending=drive, gaits=None if repertoire is None else repertoire.configs,
                        reflexes=make_reflexes(conditions.reflexes, body, cpg, reflex_gains), disturbances=disturbances,
                        start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)

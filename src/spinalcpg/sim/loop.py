@@ -25,14 +25,18 @@ action, so both step through the same code.
 
 from __future__ import annotations
 
-from collections.abc import Callable, Sequence
+import math
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from spinalcpg.bodies.base import BodyState, MujocoBody
+from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive, Feedback
+from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, gait_name
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.params import check_number
 from spinalcpg.reflexes import Reflex, SensoryDelay, SensoryFeedback
 
 #: ``descending(state) -> Drive``: a brainstem controller (heading hold, ball chaser).
@@ -89,19 +93,44 @@ class BrainstemStage:
 class CPGStage:
     """Steps the CPG with the body's control period: ``signals.cpg_command`` and ``signals.command``.
 
+    When the drive names a gait (``Drive.gait``) other than the one the CPG walks, the CPG
+    morphs into that gait's config of ``gaits`` over ``transition_s``
+    (:meth:`~spinalcpg.cpg.network.SpinalCPG.set_config`).
+
     Args:
-        cpg: the CPG (reset with the loop).
+        cpg: the CPG (reset with the loop; it starts in its own config's gait).
         dt: the control period (s), the body's.
         tendons: whether the body takes tendon commands (``compute_tendon``).
+        gaits: the gait repertoire, gait name -> config (the robot's shipped configs,
+            :func:`spinalcpg.presets.gait_repertoire`); None: the drive may not name a gait.
+        transition_s: duration of a gait change (s, >= 0); default
+            :data:`~spinalcpg.cpg.gaits.GAIT_TRANSITION_S`.
+
+    Attributes:
+        gait: the gait walked (or morphed into) now, by name; None if the CPG's offsets
+            are no named gait.
     """
 
-    def __init__(self, cpg: SpinalCPG, dt: float, tendons: bool) -> None:
+    def __init__(self, cpg: SpinalCPG, dt: float, tendons: bool,
+                 gaits: Mapping[str, SpinalCPGConfig] | None = None,
+                 transition_s: float = GAIT_TRANSITION_S) -> None:
+        check_number("transition_s", transition_s, 0.0, math.inf, unit="s")
         self.cpg, self.dt, self.tendons = cpg, dt, tendons
+        self.gaits = dict(gaits or {})
+        self.transition_s = float(transition_s)
+        self.reset()
 
     def reset(self) -> None:
         self.cpg.reset()
+        self.gait = gait_name(self.cpg.config.phase_offsets)
 
     def __call__(self, signals: Signals) -> None:
+        wanted = signals.drive.gait
+        if wanted is not None and wanted != self.gait:
+            if wanted not in self.gaits:
+                raise ValueError(f"drive.gait must be one of the repertoire {sorted(self.gaits)}, got {wanted!r}")
+            self.cpg.set_config(self.gaits[wanted], self.transition_s)
+            self.gait = wanted
         command = self.cpg.step(self.dt, signals.drive, signals.feedback, self.tendons)
         signals.cpg_command = signals.command = command
 
@@ -194,7 +223,8 @@ class ControlLoop:
 
 def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | DescendingFn = Drive(),  # noqa: B008
                     reflexes: Sequence[Stage] = (), motor: MotorFn | None = None,
-                    feedback_delay_s: float = 0.0) -> list[Stage]:
+                    feedback_delay_s: float = 0.0,
+                    gaits: Mapping[str, SpinalCPGConfig] | None = None) -> list[Stage]:
     """The usual stage list: [sensory delay], brainstem, sensory feedback, CPG, ``reflexes``, the gate's motor.
 
     Reflexes (:class:`spinalcpg.reflexes.Reflex`) that feed the oscillators
@@ -202,6 +232,7 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     stage before the CPG; every reflex then runs after the CPG, in the given order
     (its command correction). Any other stage in ``reflexes`` runs after the CPG.
     With ``feedback_delay_s`` > 0 a :class:`~spinalcpg.reflexes.SensoryDelay` comes first.
+    ``gaits``: the CPG stage's gait repertoire (see :class:`CPGStage`).
     """
     check_layout(body, cpg)
     feeding = [r for r in reflexes if isinstance(r, Reflex) and type(r).phase_shift is not Reflex.phase_shift]
@@ -209,7 +240,7 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     stages.append(BrainstemStage(descending))
     if feeding:
         stages.append(SensoryFeedback(feeding))
-    stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons"))
+    stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons", gaits))
     stages.extend(reflexes)
     if motor is not None:
         stages.append(MotorStage(motor))

@@ -13,13 +13,14 @@ seed gives the same numbers.
 from __future__ import annotations
 
 import time
-from collections.abc import Callable, Sequence
+from collections.abc import Callable, Mapping, Sequence
 from dataclasses import dataclass
 
 import numpy as np
 
 from spinalcpg.bodies.base import BodyState, MujocoBody, forward_speed
 from spinalcpg.bodies.falls import is_fallen
+from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.sim.loop import ControlLoop, DescendingFn, MotorFn, Signals, Stage, check_layout, standard_stages
@@ -72,6 +73,7 @@ def run_rollout(
     disturbances: Sequence[Callable[[MujocoBody], None]] = (),
     start: str = "upright",
     feedback_delay_s: float = 0.0,
+    gaits: Mapping[str, SpinalCPGConfig] | None = None,
     perturbation: float = 0.0,
     auto_reset: bool = False,
     stop_on_fall: bool = False,
@@ -99,6 +101,8 @@ def run_rollout(
             called after every control step (e.g. :class:`~spinalcpg.sim.disturbances.LateralKicks`).
         start: ``"upright"`` or ``"random"`` (orientation; see ``MujocoBody.reset``).
         feedback_delay_s: sensory delay of every stage (s, [0, 1]; :class:`~spinalcpg.reflexes.SensoryDelay`).
+        gaits: the gait repertoire a drive's ``gait`` chooses from (gait -> config;
+            :class:`~spinalcpg.sim.loop.CPGStage`), or None.
         perturbation: start perturbation scale 0..1 (see ``MujocoBody.reset``).
         auto_reset: after a fall, reset the robot and the CPG and go on.
         stop_on_fall: end the rollout at the first fall (the duration stays
@@ -124,7 +128,7 @@ def run_rollout(
             f"dt {dt!r} s does not match the body's control period {body.control_dt!r} s"
         )
     if stages is None:
-        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s)  # checks the layout
+        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s, gaits)  # checks the layout
     else:
         check_layout(body, cpg)
     loop = ControlLoop(body, stages)

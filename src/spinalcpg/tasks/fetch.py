@@ -31,6 +31,7 @@ from spinalcpg.brainstem.ball_chaser import DEFAULT_BRAKE, BallBrake, BallChaser
 from spinalcpg.brainstem.heading import DEFAULT_GAINS, HeadingGains
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.network import SpinalCPG
+from spinalcpg.reflexes import make_reflexes
 from spinalcpg.scenes.builder import BallScene, make_ball_scene
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
@@ -91,13 +92,14 @@ def run_fetch(
     ball_brake: BallBrake = DEFAULT_BRAKE,
     perturbation: float = 0.5,
     reach_m: float = REACH_M,
+    reflexes: str | tuple[str, ...] = "default",
     record: bool = False,
     progress: bool = False,
 ) -> FetchResult:
     """Walk ``robot`` to a ball resting at ``ball_xy`` (m) and measure it.
 
     Args:
-        robot: ``"go2"`` or ``"dm-quadruped"``.
+        robot: a registered robot (``"go2"``, ``"dm-quadruped"``, ``"ant"``).
         ball_xy: ``(x, y)`` or ``"X,Y"`` (m, world); the robot starts at the origin facing +x.
         config: the CPG's parameters (e.g. ``presets.default_config(robot, "trot")[0]``).
         seed: seeds the start perturbation.
@@ -108,6 +110,8 @@ def run_fetch(
         ball_brake: the brake's parameters.
         perturbation: start perturbation 0..1 (see ``MujocoBody.reset``); default 0.5.
         reach_m: ball distance that counts as reached (m), > 0; default 0.35.
+        reflexes: the reflexes (:func:`spinalcpg.reflexes.make_reflexes`: ``"default"``, as
+            ``spinalcpg walk``; ``"none"``, ``"all"`` or names).
         record: keep the rollout's trace (``result.rollout.trace``).
         progress: show a progress bar.
 
@@ -121,6 +125,7 @@ def run_fetch(
     chaser = BallChaser(scene.ball_position, scene.ball_radius_m, gains, ball_brake if brake else None)
     track = _Track(scene, chaser)
     rollout = run_rollout(scene.body, cpg, seconds, seed, descending=track, perturbation=perturbation,
+                          reflexes=make_reflexes(reflexes, scene.body, cpg),
                           stop_on_fall=True, record=record, progress=progress)
     track.add_final()
     return track.result(rollout, robot, seed, brake, reach_m)
