@@ -3,13 +3,15 @@
 For each robot and gait (:data:`spinalcpg.cpg.gaits.GAITS`) the default config
 (a shipped config of that gait, or the robot's trot with the gait's offsets, as
 ``spinalcpg walk --gait G`` takes it) walks ``--seeds`` seeds x ``--seconds`` s
-with ``--reflexes`` (default: the default set, as ``spinalcpg walk``). The table gives the mean forward speed (m/s), falls, the footfall
-lags behind front-left measured from the foot contacts (cycles; FR, RL, RR;
+with ``--reflexes`` (default: the default set, as ``spinalcpg walk``). The table gives
+the mean forward speed (m/s), falls, the footfall lags behind front-left measured from
+the foot contacts (cycles; FR, RL, RR;
 :mod:`spinalcpg.sim.footfalls`, circular mean over seeds) against the gait's,
 and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
 a lag error <= 0.1 for every gait on every robot.
 
-    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20] [--reflexes none]
+    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20]
+        [--reflexes none]
 """
 
 from __future__ import annotations

@@ -67,7 +67,7 @@ class GaitLadder:
             raise ValueError(f"change_mps must hold {len(gaits) - 1} speeds (one per change), got {self.change_mps!r}")
         for i, v in enumerate(changes):
             check_number(f"change_mps[{i}]", v, 0.0, 20.0, open_low=True, unit="m/s")
-        if any(b <= a for a, b in zip(changes, changes[1:])):
+        if any(b <= a for a, b in zip(changes, changes[1:], strict=False)):
             raise ValueError(f"change_mps must increase, got {self.change_mps!r}")
         check_number("hysteresis", self.hysteresis, 0.0, 0.999)
         object.__setattr__(self, "gaits", gaits)
@@ -211,12 +211,13 @@ class GaitSchedule:
     def __init__(self, schedule: Sequence[tuple[float, str]],
                  descending: Drive | Callable[[BodyState], Drive] = Drive()) -> None:  # noqa: B008 -- frozen
         times = [float(t) for t, _ in schedule]
-        if not schedule or any(g not in GAITS for _, g in schedule) or any(b <= a for a, b in zip(times, times[1:])):
+        increasing = all(b > a for a, b in zip(times, times[1:], strict=False))
+        if not schedule or any(g not in GAITS for _, g in schedule) or not increasing:
             raise ValueError(f"schedule must be (time, gait) pairs with increasing times and gaits of "
                              f"{sorted(GAITS)}, got {schedule!r}")
         for i, t in enumerate(times):
             check_number(f"schedule[{i}] time", t, 0.0, math.inf, unit="s")
-        self.schedule = [(t, g) for t, (_, g) in zip(times, schedule)]
+        self.schedule = [(t, g) for t, (_, g) in zip(times, schedule, strict=True)]
         self.descending = descending
 
     def reset(self) -> None:

@@ -31,8 +31,8 @@ from spinalcpg.cli.common import (
     result_json,
     write_json,
 )
-from spinalcpg.params import check_number
 from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.params import check_number
 from spinalcpg.presets import gait_repertoire, velocity_map
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.conditions import run_walk
