@@ -35,10 +35,10 @@ def test_learn_prefers_the_maneuvering_variant_where_shipped():
         default_config("go2", "trot", "nimble")
 
 
-def test_other_gaits_derive_from_the_trot():
-    config, meta = default_config("go2", "bound")
+def test_a_gait_a_variant_does_not_ship_derives_from_its_trot():
+    config, meta = default_config("go2", "bound", "robust")
     assert config.phase_offsets == GAITS["bound"]
-    assert meta["derived_from"] == "go2_trot"
+    assert meta["derived_from"] == "go2_trot-robust"
     with pytest.raises(ValueError, match="robot"):
         preset_path("cheetah", "trot")
     with pytest.raises(ValueError, match="gait"):

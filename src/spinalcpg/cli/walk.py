@@ -31,7 +31,7 @@ from spinalcpg.cli.common import (
     result_json,
     write_json,
 )
-from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.cpg.gaits import GAITS, gait_name
 from spinalcpg.params import check_number
 from spinalcpg.presets import gait_repertoire, velocity_map
 from spinalcpg.progress import progress_bar
@@ -117,7 +117,7 @@ def run(args) -> int:
             results.append(run_walk(
                 body, cpg, conditions, args.seconds, seed,
                 perturbation=args.perturbation,
-                record=(args.plot is not None and first) or commanded,
+                record=(args.plot is not None and first) or commanded or repertoire is not None,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
                 on_step=video if first else None, velocity=velocity,
                 repertoire=repertoire, gait_schedule=schedule or None,
@@ -146,6 +146,8 @@ def run(args) -> int:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
                           perturbation=args.perturbation, conditions=conditions.label,
                           reflexes=list(conditions.reflexes))
+        named = gait_name(cpg.config.phase_offsets)
+        doc["gaits"] = results[0].trace.gait_sequence() if repertoire is not None else [named] if named else []
         if tracked is not None:
             doc.update(commanded_speed_mps=args.speed, commanded_yaw_rate_dps=args.yaw_rate,
                        steady_speed_mps=float(tracked[:, 1].mean()), steady_yaw_rate_dps=float(tracked[:, 0].mean()))

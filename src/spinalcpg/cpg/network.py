@@ -162,7 +162,11 @@ class BatchedSpinalCPG:
 
         The target offsets move from the current gait to the new one along the
         shortest way round the circle, on a smooth (raised-cosine) schedule; the
-        phases are carried along with them and the coupling keeps them locked.
+        phases are carried along with them and the coupling keeps them locked. A leg
+        half a cycle away moves forward (its phase advances): trot -> pace then passes
+        through the lateral-sequence walk (0, 0.5, 0.75, 0.25), the way animals go between
+        the two; the other way, through the diagonal one, fell 1 to 2 times in 4 runs out of the
+        Go2's 2.6 m/s trot (seeds 0-3), going forward none.
 
         Args:
             gait: a gait name (:data:`spinalcpg.cpg.gaits.GAITS`) or four offsets (cycles).
@@ -173,7 +177,8 @@ class BatchedSpinalCPG:
             raise ValueError(f"transition_s must be a finite number >= 0, got {transition_s!r}")
         delta = target - self.offsets
         delta -= delta[0]  # only relative phases matter: leave FL where it is
-        delta = np.mod(delta + 0.5, 1.0) - 0.5
+        delta = np.mod(delta, 1.0)
+        delta[delta > 0.5] -= 1.0  # the shortest way, in (-0.5, 0.5]: half a cycle goes forward
         self._transition = (self.offsets.copy(), delta, 0.0, float(transition_s))
 
     def set_config(self, config: SpinalCPGConfig, transition_s: float = 1.0) -> None:

@@ -44,6 +44,7 @@ class Trace:
         steering: (T,) steering input.
         amp_scale: (T,) amplitude scale input.
         cpg_weight: (T,) gate weight of the CPG, NaN without a gate.
+        gait: (T,) object: the gait the drive named (``Drive.gait``), None where it named none.
     """
 
     time_s: np.ndarray
@@ -58,6 +59,12 @@ class Trace:
     steering: np.ndarray
     amp_scale: np.ndarray
     cpg_weight: np.ndarray
+    gait: np.ndarray
+
+    def gait_sequence(self) -> list[str]:
+        """The gaits the drive named, in order, each once per stretch (empty if it named none)."""
+        named = [g for g in self.gait if g is not None]
+        return [g for k, g in enumerate(named) if k == 0 or g != named[k - 1]]
 
 
 def run_rollout(
@@ -207,6 +214,7 @@ class _Recorder:
         self.steering = np.zeros(n)
         self.amp_scale = np.zeros(n)
         self.cpg_weight = np.full(n, np.nan)
+        self.gait = np.full(n, None, dtype=object)
 
     def add(self, k, state: BodyState, phases, signals: Signals, weight) -> None:
         self.time_s[k] = state.time
@@ -221,6 +229,7 @@ class _Recorder:
         self.steering[k] = signals.drive.steering
         self.amp_scale[k] = signals.drive.amp_scale
         self.cpg_weight[k] = weight
+        self.gait[k] = signals.drive.gait
 
     def trace(self, n: int) -> Trace:
         return Trace(**{name: getattr(self, name)[:n] for name in Trace.__dataclass_fields__})
