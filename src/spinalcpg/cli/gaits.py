@@ -2,7 +2,8 @@
 
 Each gait of :data:`spinalcpg.cpg.gaits.GAITS` runs with the shipped Go2
 configuration for that gait (the shipped trot with the gait's phase offsets
-where none is shipped), for the same time and seed. The figure shows the mean
+where none is shipped) and the default reflexes, as ``spinalcpg walk`` does, for
+the same time and seed. The figure shows the mean
 forward speed, the mechanical cost of transport, the duty factor of each leg
 and a footfall diagram of each gait.
 """
@@ -15,7 +16,7 @@ from spinalcpg.cli.common import IMAGE_SUFFIXES, check_outputs, result_json, wri
 from spinalcpg.cpg.gaits import GAITS
 from spinalcpg.presets import build
 from spinalcpg.progress import progress_bar
-from spinalcpg.sim.rollout import run_rollout
+from spinalcpg.sim.conditions import Conditions, run_walk
 
 ROBOT = "go2"
 DEFAULT_SECONDS = 10.0
@@ -45,8 +46,8 @@ def run(args) -> int:
     results, sources = {}, {}
     for gait in progress_bar(GAITS, desc="gaits", unit="gait"):
         body, cpg, sources[gait] = build(ROBOT, gait, None, args.variant)
-        results[gait] = run_rollout(body, cpg, args.seconds, args.seed, perturbation=args.perturbation,
-                                    record=True)
+        results[gait] = run_walk(body, cpg, Conditions(), args.seconds, args.seed,
+                                 perturbation=args.perturbation, record=True)
     print(f"spinalcpg gaits: {ROBOT}, {args.seconds:g} s per gait, seed {args.seed}, "
           f"perturbation {args.perturbation:g}")
     print(f"  {'gait':8s}{'speed m/s':>11s}{'CoT':>8s}{'duty FL FR RL RR':>24s}{'drift m':>9s}{'falls':>7s}  config")

@@ -162,7 +162,9 @@ class BatchedSpinalCPG:
 
         The target offsets move from the current gait to the new one along the
         shortest way round the circle, on a smooth (raised-cosine) schedule; the
-        phases are carried along with them and the coupling keeps them locked. A leg
+        phases are carried along with them and the coupling keeps them locked; the legs
+        that move forward do so by the others slowing down, so no leg's phase runs faster
+        than the clock and no command changes faster than in a steady gait. A leg
         half a cycle away moves forward (its phase advances): trot -> pace then passes
         through the lateral-sequence walk (0, 0.5, 0.75, 0.25), the way animals go between
         the two; the other way, through the diagonal one, fell 1 to 2 times in 4 runs out of the
@@ -317,7 +319,10 @@ class BatchedSpinalCPG:
         elapsed = min(elapsed + dt, duration)
         progress = 1.0 if duration == 0.0 else 0.5 - 0.5 * math.cos(math.pi * elapsed / duration)
         new_offsets = np.mod(start + delta * progress, 1.0)
-        self.phasors = self.phasors * np.conj(offset_phasors(new_offsets - self.offsets))
+        shift = np.mod(new_offsets - self.offsets + 0.5, 1.0) - 0.5  # this step's move of each offset (cycles)
+        # every leg steps back by the largest advance: no leg runs ahead of the clock, so no
+        # command changes faster than in the gaits themselves (only relative phases matter)
+        self.phasors = self.phasors * np.conj(offset_phasors(shift - max(float(shift.max()), 0.0)))
         self._set_offsets(new_offsets)
         self._transition = None if elapsed >= duration else (start, delta, elapsed, duration)
 
