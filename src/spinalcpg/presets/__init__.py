@@ -176,22 +176,25 @@ def make_walker(robot: str, gait: str = "trot", variant: str | None = None,
     return body, cpg
 
 
-#: The gaits ``--gait auto`` climbs through, slowest first (those a robot ships, with a velocity map).
-AUTO_GAITS: tuple[str, ...] = ("walk", "trot", "gallop")
+#: The gaits ``--gait auto`` climbs through, slowest first; then the fastest of :data:`FAST_GAITS`
+#: whose map goes faster than the trot's (those a robot ships for its body, with a velocity map).
+AUTO_GAITS: tuple[str, ...] = ("walk", "trot")
+#: The gaits beyond the trot, as animals gallop or bound at the highest speeds.
+FAST_GAITS: tuple[str, ...] = ("gallop", "bound")
 
 
-def gait_repertoire(robot: str, hip_height_m: float, variant: str | None = None,
-                    ladder_gaits: tuple[str, ...] = AUTO_GAITS) -> Repertoire:
+def gait_repertoire(robot: str, hip_height_m: float, variant: str | None = None) -> Repertoire:
     """The robot's gait repertoire: every gait it ships a config of for the same body.
 
     A gait's shipped config joins when its ``metadata.body_profile`` is the trot's (the
-    body cannot change gait by changing its servos); the ladder of :class:`GaitLadder` is
-    made of ``ladder_gaits`` that joined and carry a velocity map, changing at the Froude
+    body cannot change gait by changing its servos). The ladder (:class:`GaitLadder`) is made
+    of the :data:`AUTO_GAITS` that joined and carry a velocity map, then the fastest of the
+    :data:`FAST_GAITS` whose map's top speed beats the last one's, changing at the Froude
     speeds of ``hip_height_m`` (m; the body's :attr:`~spinalcpg.bodies.base.MujocoBody.standing_height`),
     each moved down to what the slower gait reaches.
 
     Raises:
-        ValueError: for an unknown robot or variant, or if fewer than one ladder gait has a map.
+        ValueError: for an unknown robot or variant, or if no ladder gait has a map.
     """
     _, trot_meta = default_config(robot, "trot", variant)
     configs, maps = {}, {}
@@ -204,8 +207,11 @@ def gait_repertoire(robot: str, hip_height_m: float, variant: str | None = None,
         configs[gait] = config
         if "velocity_map" in meta:
             maps[gait] = VelocityMap.from_dict(meta["velocity_map"], f"{robot}_{gait}: metadata.velocity_map")
-    climb = tuple(g for g in ladder_gaits if g in maps)
+    climb = [g for g in AUTO_GAITS if g in maps]
     if not climb:
-        raise ValueError(f"robot {robot!r} ships no gait of {list(ladder_gaits)} with a velocity map for its body")
-    ladder = GaitLadder.from_froude(climb, hip_height_m, {g: maps[g].top_speed_mps for g in climb})
+        raise ValueError(f"robot {robot!r} ships no gait of {list(AUTO_GAITS)} with a velocity map for its body")
+    faster = [g for g in FAST_GAITS if g in maps and maps[g].top_speed_mps > maps[climb[-1]].top_speed_mps]
+    if faster:
+        climb.append(max(faster, key=lambda g: maps[g].top_speed_mps))
+    ladder = GaitLadder.from_froude(tuple(climb), hip_height_m, {g: maps[g].top_speed_mps for g in climb})
     return Repertoire(configs, maps, ladder)
