@@ -245,9 +245,9 @@ def stubbed(monkeypatch):
 
     spec = go2.go2_spec()
     monkeypatch.setattr(go2, "go2_spec", lambda: spec.copy())
-    for module in ("protocol", "gaits"):
-        monkeypatch.setattr(f"spinalcpg.cli.{module}.run_rollout", _accept)
-    monkeypatch.setattr("spinalcpg.cli.walk.run_walk", _accept)
+    monkeypatch.setattr("spinalcpg.cli.protocol.run_rollout", _accept)
+    for module in ("walk", "gaits"):
+        monkeypatch.setattr(f"spinalcpg.cli.{module}.run_walk", _accept)
     monkeypatch.setattr("spinalcpg.cli.robustness.robustness_table", _accept)
     monkeypatch.setattr("spinalcpg.cli.fetch.run_fetch", _accept)
     monkeypatch.setattr("spinalcpg.cli.learn.run_learning", _accept)
