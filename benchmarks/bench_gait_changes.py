@@ -2,15 +2,17 @@
 
 **Switch sequence.** walk -> trot -> pace -> bound -> gallop -> trot, ``--every`` s in each
 (each change morphs the CPG into the next gait's shipped config over 1 s; as
-``spinalcpg walk --gait-sequence walk,trot,pace,bound,gallop,trot``), heading held, default
-reflexes: falls and the mean forward speed in each gait (after its first second).
+``spinalcpg walk --gait-sequence walk,trot,pace,bound,gallop,trot``), default reflexes, the
+heading free (``--hold-heading`` holds it: the heading hold's steering throws the Go2's pace,
+which falls with any steering at its speed): falls and the mean forward speed in each gait (after
+its first second).
 
 **Auto sweep.** The commanded speed ramps 0.2 m/s -> the fastest ladder gait's top speed ->
 0.2 m/s over ``--sweep-seconds`` (half up, half down) with ``--gait auto`` (the ladder of
 :func:`spinalcpg.presets.gait_repertoire`): falls, the gait sequence, and at each change
 the commanded and the sensed (filtered) speed.
 
-Issue #13 asks 0 falls for both (10 seeds). Seeds 0..N-1, start perturbation 0.5.
+Issue #13 asks 0 falls for both (10 seeds). Seeds ``--seed`` .. ``--seed`` + N - 1, start perturbation 0.5.
 
     python benchmarks/bench_gait_changes.py [--robots go2] [--seeds 10] [--every 5] [--sweep-seconds 60]
 """
@@ -54,14 +56,14 @@ class SpeedRamp:
         return self.controller(state)
 
 
-def switch_row(robot: str, seeds: int, every: float) -> tuple[int, dict[int, list[float]]]:
+def switch_row(robot: str, seeds: range, every: float, hold_heading: bool) -> tuple[int, dict[int, list[float]]]:
     """Falls and, per position in the sequence, the mean forward speed of every seed."""
-    conditions = Conditions(hold_heading=True)
+    conditions = Conditions(hold_heading=hold_heading)
     schedule = [(i * every, g) for i, g in enumerate(SEQUENCE)]
     falls, speeds = 0, {i: [] for i in range(len(SEQUENCE))}
     body, cpg, _ = walker_for(robot, conditions, 0, SEQUENCE[0])
     repertoire = gait_repertoire(robot, body.standing_height)
-    for seed in progress_bar(range(seeds), desc=f"{robot} switch", unit="seed"):
+    for seed in progress_bar(seeds, desc=f"{robot} switch", unit="seed"):
         r = run_walk(body, cpg, conditions, every * len(SEQUENCE), seed, repertoire=repertoire,
                      gait_schedule=schedule, record=True)
         falls += r.falls
@@ -72,13 +74,13 @@ def switch_row(robot: str, seeds: int, every: float) -> tuple[int, dict[int, lis
     return falls, speeds
 
 
-def sweep_row(robot: str, seeds: int, seconds: float) -> tuple[int, list[list[tuple[float, str, float, float]]]]:
+def sweep_row(robot: str, seeds: range, seconds: float) -> tuple[int, list[list[tuple[float, str, float, float]]]]:
     """Falls and per seed the changes: (time s, gait, commanded m/s, sensed m/s)."""
     body, cpg, _ = walker_for(robot, Conditions(), 0, "trot")
     repertoire = gait_repertoire(robot, body.standing_height)
     top = max(repertoire.maps[g].top_speed_mps for g in repertoire.ladder.gaits)
     falls, runs = 0, []
-    for seed in progress_bar(range(seeds), desc=f"{robot} sweep", unit="seed"):
+    for seed in progress_bar(seeds, desc=f"{robot} sweep", unit="seed"):
         controller = repertoire.controller(SWEEP_FROM_MPS)
         ramp = SpeedRamp(controller, SWEEP_FROM_MPS, top, seconds)
         changes = []
@@ -99,23 +101,26 @@ def sweep_row(robot: str, seeds: int, seconds: float) -> tuple[int, list[list[tu
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robots", nargs="+", default=["go2"], choices=ROBOTS)
-    parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
+    parser.add_argument("--seeds", type=int, default=10, help="how many seeds (default 10)")
+    parser.add_argument("--seed", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--every", type=float, default=5.0, help="seconds in each gait of the sequence (default 5)")
     parser.add_argument("--sweep-seconds", type=float, default=60.0, help="the auto sweep's length (s, default 60)")
+    parser.add_argument("--hold-heading", action="store_true", help="hold the heading in the switch sequence")
     parser.add_argument("--skip-switch", action="store_true")
     parser.add_argument("--skip-sweep", action="store_true")
     args = parser.parse_args()
+    seeds = range(args.seed, args.seed + args.seeds)
     for robot in args.robots:
         if not args.skip_switch:
-            falls, speeds = switch_row(robot, args.seeds, args.every)
+            falls, speeds = switch_row(robot, seeds, args.every, args.hold_heading)
             shown = "  ".join(f"{g} {np.mean(speeds[i]):.2f}" for i, g in enumerate(SEQUENCE))
-            print(f"{robot} switch {' -> '.join(SEQUENCE)}, {args.every:g} s each, {args.seeds} seeds: "
-                  f"{falls} falls; mean speed per gait (m/s): {shown}")
+            print(f"{robot} switch {' -> '.join(SEQUENCE)}, {args.every:g} s each, "
+                  f"seeds {seeds.start}-{seeds.stop - 1}: {falls} falls; mean speed per gait (m/s): {shown}")
         if not args.skip_sweep:
-            falls, runs = sweep_row(robot, args.seeds, args.sweep_seconds)
+            falls, runs = sweep_row(robot, seeds, args.sweep_seconds)
             print(f"{robot} --gait auto sweep {SWEEP_FROM_MPS} -> top -> {SWEEP_FROM_MPS} m/s over "
-                  f"{args.sweep_seconds:g} s, {args.seeds} seeds: {falls} falls")
-            for seed, changes in enumerate(runs):
+                  f"{args.sweep_seconds:g} s, seeds {seeds.start}-{seeds.stop - 1}: {falls} falls")
+            for seed, changes in zip(seeds, runs, strict=True):
                 steps = ", ".join(f"{g} at {t:.1f} s (cmd {cmd:.2f}, sensed {v:.2f} m/s)" for t, g, cmd, v in changes)
                 print(f"  seed {seed}: {steps}")
 
