@@ -1,7 +1,7 @@
 """Gait changes: the switch sequence and the ``--gait auto`` speed sweep, per robot (flat ground).
 
 **Switch sequence.** walk -> trot -> pace -> bound -> gallop -> trot, ``--every`` s in each
-(each change morphs the CPG into the next gait's shipped config over 1 s; as
+(each change morphs the CPG into the next gait's shipped config over 0.8 s; as
 ``spinalcpg walk --gait-sequence walk,trot,pace,bound,gallop,trot``), default reflexes, the
 heading free (``--hold-heading`` holds it: the heading hold's steering throws the Go2's pace,
 which falls with any steering at its speed): falls and the mean forward speed in each gait (after

@@ -10,7 +10,7 @@ the summary then adds the steady speed and yaw rate reached (after ``--settle`` 
 With ``--gait auto`` the speed chooses the gait as animals do (walk, trot, gallop at
 Froude-number speeds, with hysteresis; the robot's shipped gait configs and their maps);
 ``--gait-sequence walk,trot,pace`` changes gait every ``--gait-every`` s. Either way a
-change morphs the CPG into the next gait's config over 1 s.
+change morphs the CPG into the next gait's config over 0.8 s (GAIT_TRANSITION_S).
 """
 
 from __future__ import annotations

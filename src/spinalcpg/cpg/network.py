@@ -33,7 +33,7 @@ import numpy as np
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
 from spinalcpg.cpg.config import SpinalCPGConfig, blend_configs
 from spinalcpg.cpg.drive import Drive, Feedback
-from spinalcpg.cpg.gaits import gait_offsets
+from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, gait_offsets
 from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.cpg.oscillators import (
     offset_phasors,
@@ -183,7 +183,7 @@ class BatchedSpinalCPG:
         delta[delta > 0.5] -= 1.0  # the shortest way, in (-0.5, 0.5]: half a cycle goes forward
         self._transition = (self.offsets.copy(), delta, 0.0, float(transition_s))
 
-    def set_config(self, config: SpinalCPGConfig, transition_s: float = 1.0) -> None:
+    def set_config(self, config: SpinalCPGConfig, transition_s: float = GAIT_TRANSITION_S) -> None:
         """Morph into another config (another gait's parameters) over ``transition_s`` seconds.
 
         Every parameter moves from the current config to ``config`` on the raised-cosine
@@ -394,7 +394,7 @@ class SpinalCPG:
     def set_gait(self, gait: str | Sequence[float], transition_s: float = 1.0) -> None:
         self.batch.set_gait(gait, transition_s)
 
-    def set_config(self, config: SpinalCPGConfig, transition_s: float = 1.0) -> None:
+    def set_config(self, config: SpinalCPGConfig, transition_s: float = GAIT_TRANSITION_S) -> None:
         """Morph into another config over ``transition_s`` s (see :meth:`BatchedSpinalCPG.set_config`)."""
         self.batch.set_config(config, transition_s)
 
