@@ -10,9 +10,10 @@ import pytest
 from spinalcpg.brainstem.gait_choice import GaitLadder, GaitSchedule, froude_speed
 from spinalcpg.cpg.config import SpinalCPGConfig, blend_configs
 from spinalcpg.cpg.drive import Drive
-from spinalcpg.cpg.gaits import GAITS
+from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.cpg.oscillators import phase_error
+from spinalcpg.presets import gait_repertoire
 from spinalcpg.sim.loop import CPGStage, Signals
 
 DT = 0.01
@@ -22,10 +23,11 @@ PACE = dataclasses.replace(TROT, phase_offsets=GAITS["pace"], frequency=2.5, dut
                            knee_amplitude=0.5, knee_offset=-3.0, stance_power=1.5)
 
 
-def _largest_step(cpg: SpinalCPG, steps: int, prev: np.ndarray) -> tuple[float, np.ndarray]:
+def _largest_step(cpg: SpinalCPG, steps: int, prev: np.ndarray, dt: float = DT) -> tuple[float, np.ndarray]:
+    """The largest change of any command over ``steps`` steps of ``dt``, and the last command."""
     largest = 0.0
     for _ in range(steps):
-        out = cpg.compute(DT)
+        out = cpg.compute(dt)
         largest = max(largest, float(np.abs(out - prev).max()))
         prev = out
     return largest, prev
@@ -108,3 +110,23 @@ def test_a_gait_schedule_names_the_gait_by_time():
     assert schedule(_Clock(5.0)).gait == "trot"
     with pytest.raises(ValueError, match="schedule"):
         GaitSchedule([(1.0, "walk"), (0.5, "trot")])
+
+
+SEQUENCE = ("walk", "trot", "pace", "bound", "gallop", "trot")
+
+
+def test_no_change_of_the_shipped_go2_sequence_jumps_more_than_the_gaits_own_steps():
+    configs = gait_repertoire("go2", 0.27).configs
+    shipped = [g for g in SEQUENCE if g in configs]
+    for before, after in zip(shipped, shipped[1:], strict=False):
+        own = []
+        for gait in (before, after):
+            cpg = SpinalCPG(12, 3, configs[gait])
+            _, prev = _largest_step(cpg, 200, cpg.compute(DT))
+            own.append(_largest_step(cpg, 1000, prev)[0])  # 10 s: every phase of the cycle sampled
+        cpg = SpinalCPG(12, 3, configs[before])
+        _, prev = _largest_step(cpg, 200, cpg.compute(DT))
+        cpg.set_config(configs[after], GAIT_TRANSITION_S)
+        during, _ = _largest_step(cpg, int(GAIT_TRANSITION_S / DT) + 10, prev)
+        # 1 %: the steady gaits' largest step is sampled at 10 ms, so its peak may fall between samples
+        assert during <= max(own) * 1.01, f"{before} -> {after}: {during:.3f} > {max(own):.3f}"

@@ -74,35 +74,3 @@ def test_bad_gait_options_are_refused_naming_the_option(args, message, capsys):
     assert main(["walk", "--seconds", "1", *args]) == 2
     assert message in capsys.readouterr().err
 
-
-SEQUENCE = ("walk", "trot", "pace", "bound", "gallop", "trot")
-
-
-def _largest_step(cpg, dt: float, steps: int, prev):
-    largest = 0.0
-    for _ in range(steps):
-        out = cpg.compute(dt)
-        largest = max(largest, float(np.abs(out - prev).max()))
-        prev = out
-    return largest, prev
-
-
-def test_no_gait_change_of_the_sequence_jumps_more_than_the_gaits_own_steps():
-    from spinalcpg.cpg.gaits import GAIT_TRANSITION_S
-    from spinalcpg.cpg.network import SpinalCPG
-
-    configs = gait_repertoire("go2", 0.27).configs
-    shipped = [g for g in SEQUENCE if g in configs]
-    dt = 0.01
-    for before, after in zip(shipped, shipped[1:], strict=False):
-        own = []
-        for gait in (before, after):
-            cpg = SpinalCPG(12, 3, configs[gait])
-            _, prev = _largest_step(cpg, dt, 200, cpg.compute(dt))
-            own.append(_largest_step(cpg, dt, 1000, prev)[0])  # 10 s: every phase of the cycle sampled
-        cpg = SpinalCPG(12, 3, configs[before])
-        _, prev = _largest_step(cpg, dt, 200, cpg.compute(dt))
-        cpg.set_config(configs[after], GAIT_TRANSITION_S)
-        during, _ = _largest_step(cpg, dt, int(GAIT_TRANSITION_S / dt) + 10, prev)
-        # 1 %: the steady gaits' largest step is sampled at 10 ms, so its peak may fall between samples
-        assert during <= max(own) * 1.01, f"{before} -> {after}: {during:.3f} > {max(own):.3f}"

@@ -22,7 +22,7 @@ from __future__ import annotations
 import argparse
 import sys
 
-from spinalcpg.bodies import make_body
+from spinalcpg.bodies import ROBOTS, make_body
 from spinalcpg.cli.common import check_outputs
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
@@ -42,7 +42,7 @@ from spinalcpg.presets import resolve_config
 def add_parser(sub) -> None:
     p = sub.add_parser("evolve", help="evolve a gait with CMA-ES, write a cpg_config.json",
                        description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--robot", default="go2", help="go2 or dm-quadruped (default go2)")
+    p.add_argument("--robot", default="go2", help=f"one of {', '.join(ROBOTS)} (default go2)")
     p.add_argument("--gait", default=None, help="gait of the base config (default trot)")
     p.add_argument("--config", default=None, metavar="FILE", help="base cpg_config.json (default: the shipped one)")
     p.add_argument("--from-defaults", action="store_true",
