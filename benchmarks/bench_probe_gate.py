@@ -110,10 +110,13 @@ def main() -> int:
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--steps", type=int, default=None, help="override the case's steps")
     p.add_argument("--out", default="probe", help="output prefix: OUT_CASE.png and OUT_CASE.json")
+    p.add_argument("--default-config", action="store_true",
+                   help="the CPG runs the default (evolved) trot instead of the hand-tuned one learn runs")
     args = p.parse_args()
     actor, steps, gates = CASES[args.case]
     steps = args.steps or steps
-    variant = maneuvering_variant("go2")
+    variant = None if args.default_config else maneuvering_variant("go2")
+    trot = "evolved" if variant is None else "hand-tuned"
     runs, lines, passed = [], [], True
     for gate in gates:
         for seed in args.seeds:
@@ -125,7 +128,7 @@ def main() -> int:
             passed &= ok
     name = "the evolved trot (go2_trot.json) as the actor" if args.case == "gait" else f"{args.case} actor"
     plot_runs(runs, f"{args.out}_{args.case}.png",
-              f"Go2, hand-tuned trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
+              f"Go2, {trot} trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
     write_json(f"{args.out}_{args.case}.json",
                {"case": args.case, "lines": lines, "runs": [{"gate": g, **r.to_dict()} for g, r in runs]})
     print(f"{args.case}: {'PASS' if passed else 'FAIL'}; curves {args.out}_{args.case}.png, "
