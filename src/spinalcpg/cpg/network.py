@@ -68,7 +68,9 @@ class BatchedSpinalCPG:
     State (all public, nothing hidden): ``phasors`` ``(N, 4)`` unit complex
     ``exp(i phase)`` (read ``phases`` for radians in [0, 2 pi)), ``steps``
     compute calls since reset (the batch steps together), ``offsets`` ``(4,)`` the gait the
-    coupling pulls toward (cycles), and a gait transition in progress, if any.
+    coupling pulls toward (cycles), ``config`` the parameters the pattern is read with now
+    (``home_config`` the one it was built with, which :meth:`reset` returns to), and a gait
+    transition or config morph in progress, if any.
     The phasors live in the first two channels of the waveform table
     (:mod:`spinalcpg.cpg.waveforms`); the rest of the table and the cached step and
     command matrices are derived from them and from the inputs.
@@ -101,7 +103,8 @@ class BatchedSpinalCPG:
         self.reset()
 
     def _install(self, config: SpinalCPGConfig) -> None:
-        """Make ``config`` the one the pattern is read with (its maps and table), keeping the phases."""
+        """Make ``config`` the one the pattern is read with (its maps and table), keeping the phases
+        (none yet while the CPG is being built)."""
         phasors = self._table.phasors() if hasattr(self, "_table") else None
         self.config = config
         self._waves = waveform_map(config, shifted_terms(self.joints_per_leg))

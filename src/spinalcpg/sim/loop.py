@@ -118,7 +118,7 @@ class CPGStage:
         self.cpg, self.dt, self.tendons = cpg, dt, tendons
         self.gaits = dict(gaits or {})
         self.transition_s = float(transition_s)
-        self.reset()
+        self.gait = gait_name(cpg.config.phase_offsets)
 
     def reset(self) -> None:
         self.cpg.reset()
