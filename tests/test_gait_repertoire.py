@@ -18,6 +18,9 @@ from spinalcpg.sim.footfalls import footfall_lags, lag_error, period_from_phases
 
 #: The issue's bound on a gait's footfall lags (cycles).
 MAX_LAG_ERROR = 0.1
+#: Forward speed a 6 s run must average, its start included (m/s; the issue's 0.5 m/s over 20 s is
+#: benchmarks/bench_gaits.py's).
+MIN_SHORT_RUN_SPEED_MPS = 0.3
 SHIPPED_GAITS = [(robot, gait) for robot, gait, variant in shipped_presets() if variant is None]
 
 
@@ -27,7 +30,7 @@ def test_every_shipped_gait_walks_in_its_own_footfall_order(robot, gait):
     result = run_walk(body, cpg, Conditions(), 6.0, seed=0, record=True)
     trace = result.trace
     lags = footfall_lags(trace.time_s, trace.foot_contacts, period_from_phases(trace.time_s, trace.phases))
-    assert result.falls == 0 and result.mean_forward_speed_mps > 0.5
+    assert result.falls == 0 and result.mean_forward_speed_mps > MIN_SHORT_RUN_SPEED_MPS
     assert lag_error(lags, GAITS[gait]) <= MAX_LAG_ERROR, f"{robot} {gait}: footfall lags {np.round(lags, 2)}"
 
 
