@@ -1,7 +1,8 @@
 """The probe gate's figures (issue #14): who takes over when competence is earned by walking.
 
-On the Go2 with the hand-tuned trot (what ``spinalcpg learn`` runs), each case is one
-:func:`~spinalcpg.learning.run.run_learning` per seed; the figures it checks:
+On the Go2 with the hand-tuned trot (what ``spinalcpg learn`` runs; ``--default-config``: the
+evolved default trot), each case is one :func:`~spinalcpg.learning.run.run_learning` per seed;
+the figures it checks:
 
 * ``zero``, ``random`` (50k steps): w >= 0.85 throughout, 0 falls;
 * ``cpg-copy`` (20k steps): w at its floor (within 0.005 of 0.4) by the end, 0 falls;
