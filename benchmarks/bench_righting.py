@@ -23,6 +23,7 @@ import mujoco
 import numpy as np
 
 from spinalcpg.bodies import ROBOTS
+from spinalcpg.conventions import GRAVITY_MPS2
 from spinalcpg.presets import build
 from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.reflexes.righting import MAX_REACH
@@ -76,7 +77,7 @@ def main() -> None:
             print(f"  {robot:<13s} reflexes {label:<8s} righted {righted:>3d}/{len(runs)}  "
                   f"mean speed {np.mean([r['speed_mps'] for r in runs]):.2f} m/s")
         body = build(robot)[0]
-        reach, weight = full_reach(body), body.mass * 9.81
+        reach, weight = full_reach(body), body.mass * GRAVITY_MPS2
         force = largest_foot_force_on_its_back(robot, reach)
         print(f"  {robot:<13s} on its back, every pose at -{reach:.2f}/0/+{reach:.2f}: largest foot force "
               f"{force:.1f} N (weight {weight:.1f} N)")

@@ -3,7 +3,8 @@ import pytest
 
 from spinalcpg.bodies.base import BodyState
 from spinalcpg.bodies.falls import FALL_HEIGHT_FRACTION, FALL_UP_Z, is_fallen
-from spinalcpg.sim.metrics import GRAVITY_MPS2, SegmentTracker
+from spinalcpg.conventions import GRAVITY_MPS2
+from spinalcpg.sim.metrics import SegmentTracker
 
 
 def _state(height=0.27, up_z=1.0):

@@ -8,8 +8,7 @@ import pytest
 mujoco = pytest.importorskip("mujoco")
 
 from spinalcpg.bodies import ROBOTS, make_body  # noqa: E402
-
-GRAVITY = 9.81
+from spinalcpg.conventions import GRAVITY_MPS2  # noqa: E402
 
 
 def _body(robot):
@@ -26,7 +25,7 @@ def test_standing_feet_carry_the_robots_weight(robot):
         body.step(np.zeros(body.n_commands))
     state = body.state()
     assert state.foot_contacts.all()
-    assert state.foot_forces.sum() == pytest.approx(body.mass * GRAVITY, rel=0.15)
+    assert state.foot_forces.sum() == pytest.approx(body.mass * GRAVITY_MPS2, rel=0.15)
 
 
 @pytest.mark.parametrize("robot", ROBOTS)

@@ -61,6 +61,8 @@ LEG_SIDE: np.ndarray = np.array([1.0, -1.0, 1.0, -1.0])
 LEG_FORE_AFT: np.ndarray = np.array([1.0, 1.0, -1.0, -1.0])
 
 TWO_PI: float = 2.0 * np.pi
+#: Standard gravity (m/s^2): weights, costs of transport, Froude numbers.
+GRAVITY_MPS2: float = 9.81
 
 #: The sign of the yaw rate of a counter-clockwise (left, seen from above) turn: the one
 #: definition of the yaw-rate sign (IMU rates and ``yaw_rate_dps`` commands alike).

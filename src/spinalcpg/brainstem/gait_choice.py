@@ -23,13 +23,12 @@ from dataclasses import dataclass
 from spinalcpg.bodies.base import BodyState
 from spinalcpg.brainstem.velocity import VelocityController, VelocityGains
 from spinalcpg.brainstem.velocity_map import VelocityMap
+from spinalcpg.conventions import GRAVITY_MPS2
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS
 from spinalcpg.params import check_number
 
-#: Standard gravity (m/s^2).
-GRAVITY = 9.81
 #: Froude numbers of the walk -> trot and the trot -> gallop changes (Alexander & Jayes 1983).
 FROUDE_WALK_TROT = 0.5
 FROUDE_TROT_GALLOP = 2.5
@@ -41,7 +40,7 @@ def froude_speed(froude: float, hip_height_m: float) -> float:
     """The speed (m/s) of Froude number ``froude`` for a hip height (m): ``sqrt(Fr g h)``."""
     check_number("froude", froude, 0.0, 100.0)
     check_number("hip_height_m", hip_height_m, 0.0, 10.0, open_low=True, unit="m")
-    return math.sqrt(froude * GRAVITY * hip_height_m)
+    return math.sqrt(froude * GRAVITY_MPS2 * hip_height_m)
 
 
 @dataclass(frozen=True)

@@ -26,13 +26,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from spinalcpg.bodies.base import MujocoBody
-from spinalcpg.conventions import N_LEGS, TWO_PI, joint_names
+from spinalcpg.conventions import GRAVITY_MPS2, N_LEGS, TWO_PI, joint_names
 from spinalcpg.cpg.drive import Feedback
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.cpg.patterns import stance_centre
-
-#: Standard gravity (m/s^2).
-GRAVITY: float = 9.81
 
 
 @dataclass(frozen=True)
@@ -79,7 +76,7 @@ class Walker:
             abd = names.index("abd") if "abd" in names else None
             if abd is not None:  # joint layout: the reported joints are the commanded ones, in order
                 axis = body.joint_axes()[np.arange(N_LEGS) * per_leg + abd, 0]
-        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY, cpg,
+        return cls(body.control_dt, body.n_commands, per_leg, length, swing, abd, body.mass * GRAVITY_MPS2, cpg,
                    body.name, body.standing_height, axis)
 
     def slot(self, slot: int) -> np.ndarray:

@@ -29,9 +29,7 @@ from dataclasses import asdict, dataclass, field
 
 import numpy as np
 
-from spinalcpg.conventions import LEGS, wrap_angle
-
-GRAVITY_MPS2 = 9.81
+from spinalcpg.conventions import GRAVITY_MPS2, LEGS, wrap_angle
 
 
 @dataclass(frozen=True)
