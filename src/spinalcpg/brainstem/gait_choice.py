@@ -26,7 +26,7 @@ from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.conventions import GRAVITY_MPS2
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
-from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS
+from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS, transition_progress
 from spinalcpg.params import check_number
 
 #: Froude numbers of the walk -> trot and the trot -> gallop changes (Alexander & Jayes 1983).
@@ -192,7 +192,7 @@ class AutoGaitController:
             if elapsed >= self.transition_s:
                 self._change = None
             else:
-                drive = _blend(before, drive, 0.5 - 0.5 * math.cos(math.pi * elapsed / self.transition_s))
+                drive = _blend(before, drive, transition_progress(elapsed, self.transition_s))
         self._last = drive
         return drive
 

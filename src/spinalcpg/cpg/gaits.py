@@ -18,6 +18,7 @@ gallop 0, 0.1, 0.6, 0.5       transverse gallop (rear pair, then front pair)
 
 from __future__ import annotations
 
+import math
 from collections.abc import Sequence
 
 import numpy as np
@@ -39,6 +40,14 @@ GAITS: dict[str, tuple[float, float, float, float]] = {
 #: without a fall on the Go2 and the dm quadruped; 0.6 s threw the Go2 in every run and 1.0 s the
 #: dm quadruped in 1 of 10.
 GAIT_TRANSITION_S: float = 0.8
+
+
+def transition_progress(elapsed_s: float, duration_s: float) -> float:
+    """How far a gait change of ``duration_s`` (s, >= 0) is after ``elapsed_s`` (s): the raised cosine
+    ``(1 - cos(pi t / T)) / 2`` in [0, 1], smooth at both ends; 1 for a change of no duration."""
+    if duration_s <= 0.0 or elapsed_s >= duration_s:
+        return 1.0
+    return 0.5 - 0.5 * math.cos(math.pi * max(elapsed_s, 0.0) / duration_s)
 
 
 def gait_offsets(gait: str | Sequence[float]) -> np.ndarray:

@@ -33,7 +33,7 @@ import numpy as np
 from spinalcpg.conventions import N_LEGS, TENDON_CHANNELS, TWO_PI, joint_names
 from spinalcpg.cpg.config import SpinalCPGConfig, blend_configs
 from spinalcpg.cpg.drive import Drive, Feedback
-from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, gait_offsets
+from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, gait_offsets, transition_progress
 from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.cpg.oscillators import (
     offset_phasors,
@@ -320,7 +320,7 @@ class BatchedSpinalCPG:
     def _step_transition(self, dt: float) -> None:
         start, delta, elapsed, duration = self._transition
         elapsed = min(elapsed + dt, duration)
-        progress = 1.0 if duration == 0.0 else 0.5 - 0.5 * math.cos(math.pi * elapsed / duration)
+        progress = transition_progress(elapsed, duration)
         new_offsets = np.mod(start + delta * progress, 1.0)
         shift = np.mod(new_offsets - self.offsets + 0.5, 1.0) - 0.5  # this step's move of each offset (cycles)
         # every leg steps back by the largest advance: no leg runs ahead of the clock, so no
@@ -332,7 +332,7 @@ class BatchedSpinalCPG:
     def _step_morph(self, dt: float) -> None:
         start, target, elapsed, duration = self._morph
         elapsed = min(elapsed + dt, duration)
-        progress = 1.0 if duration == 0.0 else 0.5 - 0.5 * math.cos(math.pi * elapsed / duration)
+        progress = transition_progress(elapsed, duration)
         offsets = tuple(o if o < 1.0 else 0.0 for o in self.offsets.tolist())  # np.mod(-0.0, 1) may round to 1
         self._install(blend_configs(start, target, progress, offsets))
         self._morph = None if elapsed >= duration else (start, target, elapsed, duration)
