@@ -133,6 +133,11 @@ def velocity_map(robot: str, gait: str | None = None, config_path: str | None = 
     if "velocity_map" not in meta or "derived_from" in meta or (config_path is not None and gait is not None):
         raise ValueError(f"the config ({source}) has no velocity map (metadata.velocity_map): "
                          f"make one with spinalcpg calibrate")
+    return _stored_map(meta, source)
+
+
+def _stored_map(meta: dict, source: str) -> VelocityMap:
+    """The velocity map in a config's metadata; ValueError naming ``source`` and the field if malformed."""
     try:
         return VelocityMap.from_dict(meta["velocity_map"], "metadata.velocity_map")
     except ValueError as exc:
@@ -196,17 +201,15 @@ def gait_repertoire(robot: str, hip_height_m: float, variant: str | None = None)
     Raises:
         ValueError: for an unknown robot or variant, or if no ladder gait has a map.
     """
-    _, trot_meta = default_config(robot, "trot", variant)
+    shipped = {g: default_config(robot, g, variant) for g in GAITS if preset_path(robot, g, variant) is not None}
+    _, trot_meta = shipped["trot"] if "trot" in shipped else default_config(robot, "trot", variant)
     configs, maps = {}, {}
-    for gait in GAITS:
-        if preset_path(robot, gait, variant) is None:
-            continue
-        config, meta = default_config(robot, gait, variant)
+    for gait, (config, meta) in shipped.items():
         if meta.get("body_profile") != trot_meta.get("body_profile"):
             continue
         configs[gait] = config
         if "velocity_map" in meta:
-            maps[gait] = VelocityMap.from_dict(meta["velocity_map"], f"{robot}_{gait}: metadata.velocity_map")
+            maps[gait] = _stored_map(meta, f"shipped {robot} {gait}")
     climb = [g for g in AUTO_GAITS if g in maps]
     if not climb:
         raise ValueError(f"robot {robot!r} ships no gait of {list(AUTO_GAITS)} with a velocity map for its body")
