@@ -10,7 +10,7 @@ the foot contacts (cycles; FR, RL, RR;
 and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
 a lag error <= 0.1 for every gait on every robot.
 
-    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seconds 20]
+    python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seed 0] [--seconds 20]
         [--reflexes none]
 """
 
@@ -44,7 +44,8 @@ def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     parser.add_argument("--robots", nargs="+", default=list(ROBOTS), choices=ROBOTS)
     parser.add_argument("--gaits", nargs="+", default=list(GAITS), choices=list(GAITS))
-    parser.add_argument("--seeds", type=int, default=10, help="seeds 0..N-1 (default 10)")
+    parser.add_argument("--seeds", type=int, default=10, help="how many seeds (default 10)")
+    parser.add_argument("--seed", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
     parser.add_argument("--reflexes", default="default", help="default (default), all, none or names")
     args = parser.parse_args()
@@ -55,7 +56,7 @@ def main() -> None:
             for gait in args.gaits:
                 body, cpg, source = build(robot, gait)
                 speeds, falls, lags = [], 0, []
-                for seed in range(args.seeds):
+                for seed in range(args.seed, args.seed + args.seeds):
                     result = run_walk(body, cpg, conditions, args.seconds, seed, perturbation=0.5, record=True)
                     trace = result.trace
                     speeds.append(result.mean_forward_speed_mps)
@@ -66,7 +67,8 @@ def main() -> None:
                 mean_lags = _circular_mean(np.array(lags))
                 rows.append((robot, gait, source, float(np.mean(speeds)), falls, mean_lags,
                              lag_error(mean_lags, GAITS[gait])))
-    print(f"gait table: {args.seeds} seeds x {args.seconds:g} s, reflexes {args.reflexes}, perturbation 0.5; "
+    print(f"gait table: seeds {args.seed}-{args.seed + args.seeds - 1} x {args.seconds:g} s, "
+          f"reflexes {args.reflexes}, perturbation 0.5; "
           f"targets >= {MIN_SPEED_MPS} m/s, 0 falls, lag error <= {MAX_LAG_ERROR} cycle")
     print(f"{'robot':<14}{'gait':<8}{'speed':>7}{'falls':>6}  {'lags FR RL RR (want)':<34}{'error':>6}  ok  config")
     for robot, gait, source, speed, falls, lags, error in rows:
