@@ -34,7 +34,8 @@ def add_robot_options(parser: argparse.ArgumentParser, seconds: float, auto_gait
 
 
 def add_condition_options(parser: argparse.ArgumentParser) -> None:
-    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes (sim.conditions.Conditions)."""
+    """--terrain, --kick, --friction, --payload, --start, --feedback-delay, --reflexes, --caution
+    (sim.conditions.Conditions)."""
     parser.add_argument("--terrain", default="flat",
                         help="flat, boxes:H, rough:H, slope:DEG or stairs:H (H in m; default flat)")
     parser.add_argument("--kick", type=float, default=0.0, metavar="MPS",
@@ -49,8 +50,13 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--hold-heading", action="store_true",
                         help="the brainstem holds the start heading by steering (excludes --steering)")
     parser.add_argument("--reflexes", default="default", metavar="LIST",
-                        help="all, none, default or names: load, stumble, posture, support, righting "
+                        help="all, none, default or names: load, stumble, posture, sway, support, righting "
                              "(default: default)")
+    parser.add_argument("--caution", default="on", choices=("on", "off"),
+                        help="terrain caution: start in the careful trot, walk fast once the ground is calm, "
+                             "back to care when it shakes or tilts the trunk (for the default trot of a robot "
+                             "that ships a careful one, the Go2; not with --speed, --gait auto or --gait-sequence; "
+                             "default on)")
 
 
 def conditions_from(args: argparse.Namespace, steering: float = 0.0, speed_mps: float | None = None,
@@ -62,7 +68,7 @@ def conditions_from(args: argparse.Namespace, steering: float = 0.0, speed_mps: 
         return Conditions(terrain=args.terrain, kick_mps=args.kick, friction=args.friction, payload_kg=args.payload,
                           start=args.start, feedback_delay_s=args.feedback_delay, reflexes=args.reflexes,
                           steering=steering, hold_heading=args.hold_heading, speed_mps=speed_mps,
-                          yaw_rate_dps=yaw_rate_dps)
+                          yaw_rate_dps=yaw_rate_dps, caution=args.caution == "on")
     except ValueError as exc:
         raise ValueError(f"bad condition option: {exc}") from None
 

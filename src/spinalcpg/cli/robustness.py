@@ -66,9 +66,9 @@ def run(args) -> int:
         backend.close()
     print(f"spinalcpg robustness: {args.robot}, {args.seeds} seeds x {args.seconds:g} s "
           f"(random starts: {5 * args.seeds} x {min(args.seconds, 6.0):g} s), {backend.workers} worker(s)")
-    print(f"  {'condition':<26s} {'reflexes':<12s} {'success':>9s} {'speed m/s':>10s}")
+    print(f"  {'condition':<26s} {'reflexes':<20s} {'success':>9s} {'speed m/s':>10s}")
     for row in table:
-        print(f"  {row['condition']:<26s} {row['reflexes']:<12s} {row['successes']:>3d}/{row['runs']:<3d} "
+        print(f"  {row['condition']:<26s} {row['reflexes']:<20s} {row['successes']:>3d}/{row['runs']:<3d} "
               f"{100 * row['success_rate']:>4.0f}% {row['mean_speed_mps']:>7.2f}")
     if args.csv is not None:
         text = io.StringIO()

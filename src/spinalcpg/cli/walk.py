@@ -11,6 +11,11 @@ With ``--gait auto`` the speed chooses the gait as animals do (walk, trot, gallo
 Froude-number speeds, with hysteresis; the robot's shipped gait configs and their maps);
 ``--gait-sequence walk,trot,pace`` changes gait every ``--gait-every`` s. Either way a
 change morphs the CPG into the next gait's config over 0.8 s (GAIT_TRANSITION_S).
+Terrain caution (``--caution``, on by default for the default trot where the robot ships a
+careful one, the Go2; not with ``--gait auto`` or ``--gait-sequence``, which name their gaits, nor
+with ``--speed``, which follows the fast trot's map)
+starts the walk in the careful trot and walks fast once the ground has been calm for 2 s,
+back to care as soon as the trunk shakes or tilts (:mod:`spinalcpg.brainstem.caution`).
 """
 
 from __future__ import annotations
@@ -33,7 +38,7 @@ from spinalcpg.cli.common import (
 )
 from spinalcpg.cpg.gaits import GAITS, gait_name
 from spinalcpg.params import check_number
-from spinalcpg.presets import gait_repertoire, velocity_map
+from spinalcpg.presets import careful_config, gait_repertoire, velocity_map
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.conditions import run_walk
 from spinalcpg.tasks.walk import walker_for
@@ -98,6 +103,8 @@ def run(args) -> int:
             raise ValueError(f"--gait-sequence: {args.robot} ships no config of {missing} for its body "
                              f"(it has {sorted(repertoire.configs)})")
     velocity = velocity_map(args.robot, gait, args.config, args.variant) if commanded and not auto else None
+    careful = (careful_config(args.robot, gait, args.config, args.variant)
+               if conditions.caution and repertoire is None else None)  # a gait the user names is walked
     video = None
     if args.video is not None:  # made first: a missing video backend fails before the rollouts
         from spinalcpg.viz.video import VideoRecorder, parse_resolution
@@ -120,7 +127,7 @@ def run(args) -> int:
                 record=(args.plot is not None and first) or commanded or repertoire is not None,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
                 on_step=video if first else None, velocity=velocity,
-                repertoire=repertoire, gait_schedule=schedule or None,
+                repertoire=repertoire, gait_schedule=schedule or None, careful=careful,
             ))
     gait = args.gait_sequence if schedule else (args.gait or "trot")
     title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "

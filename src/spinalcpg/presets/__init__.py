@@ -33,6 +33,8 @@ from spinalcpg.scenes import Scene, make_scene_body
 #: rhythm the spiking actor imitates best (its #14 figures were measured on it). ``fetch`` runs
 #: the default (evolved) trot: with the default reflexes it turns and brakes as reliably.
 MANEUVERING_VARIANT = "handtuned"
+#: The variant of the trot that terrain caution walks in (:mod:`spinalcpg.brainstem.caution`).
+CAREFUL_VARIANT = "careful"
 
 
 def preset_path(robot: str, gait: str, variant: str | None = None) -> Path | None:
@@ -142,6 +144,24 @@ def _stored_map(meta: dict, source: str) -> VelocityMap:
         return VelocityMap.from_dict(meta["velocity_map"], "metadata.velocity_map")
     except ValueError as exc:
         raise ValueError(f"{source}: {exc}") from None
+
+
+def careful_config(robot: str, gait: str | None = None, config_path: str | None = None,
+                   variant: str | None = None) -> SpinalCPGConfig | None:
+    """The careful gait of terrain caution for the config the options name, or None.
+
+    It is the robot's shipped ``<robot>_trot-careful.json`` (:data:`CAREFUL_VARIANT`), for the
+    robot's shipped default trot (``gait`` None or ``"trot"``, no ``config_path``, no ``variant``)
+    when its ``metadata.body_profile`` is the careful one's (the body cannot change its servos to
+    change gait). None otherwise: caution's thresholds are the trot's own rocking (other gaits
+    rock the trunk more), and a user's config is another body's.
+    """
+    path = preset_path(robot, "trot", CAREFUL_VARIANT)
+    if path is None or gait not in (None, "trot") or config_path is not None or variant is not None:
+        return None
+    careful, careful_meta = load_cpg_config(path)
+    _, meta = default_config(robot, "trot")
+    return careful if meta.get("body_profile") == careful_meta.get("body_profile") else None
 
 
 def make_cpg(body: MujocoBody, config: SpinalCPGConfig) -> SpinalCPG:

@@ -15,11 +15,14 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
+from spinalcpg.brainstem.caution import CAREFUL_ENTRY_S, CAREFUL_GAIT, TerrainCaution
 from spinalcpg.brainstem.gait_choice import GaitSchedule, Repertoire
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
 from spinalcpg.brainstem.velocity_map import VelocityMap
+from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.gaits import gait_name
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
 from spinalcpg.reflexes import make_reflexes, reflex_names
@@ -54,6 +57,9 @@ class Conditions:
             (:class:`~spinalcpg.brainstem.velocity.VelocityController`); excludes ``steering``
             and ``hold_heading``.
         yaw_rate_dps: with ``speed_mps``, a commanded yaw rate (deg/s, [-360, 360], + counter-clockwise).
+        caution: terrain caution (:mod:`spinalcpg.brainstem.caution`): on ground that shakes or tilts
+            the trunk, walk in the careful gait; default True (it acts where :func:`run_walk` is given
+            a careful config, :func:`spinalcpg.presets.careful_config`, and no ``speed_mps``).
     """
 
     terrain: str = "flat"
@@ -67,6 +73,7 @@ class Conditions:
     hold_heading: bool = False
     speed_mps: float | None = None
     yaw_rate_dps: float = 0.0
+    caution: bool = True
 
     def __post_init__(self) -> None:
         parse_terrain(self.terrain)
@@ -76,8 +83,9 @@ class Conditions:
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
         object.__setattr__(self, "reflexes", reflex_names(self.reflexes))
-        if not isinstance(self.hold_heading, bool):
-            raise ValueError(f"hold_heading must be True or False, got {self.hold_heading!r}")
+        for name in ("hold_heading", "caution"):
+            if not isinstance(getattr(self, name), bool):
+                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
         if self.hold_heading and self.steering:
             raise ValueError(f"hold_heading and steering ({self.steering!r}) exclude each other")
         if self.speed_mps is None:
@@ -115,6 +123,8 @@ class Conditions:
         if self.speed_mps is not None:
             parts.append(f"command {self.speed_mps:g} m/s, {self.yaw_rate_dps:+g} deg/s")
         parts.append("reflexes " + ("+".join(self.reflexes) or "none"))
+        if not self.caution:
+            parts.append("no caution")
         return ", ".join(parts)
 
 
@@ -146,7 +156,8 @@ def parse_conditions(spec: str, reflexes: str | tuple[str, ...] = "default") -> 
 def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: float, seed: int, *,
              perturbation: float = 0.5, velocity: VelocityMap | None = None,
              repertoire: Repertoire | None = None, gait_schedule: Sequence[tuple[float, str]] | None = None,
-             reflex_gains: Mapping[str, object] | None = None, **rollout_kwargs) -> RolloutResult:
+             reflex_gains: Mapping[str, object] | None = None, careful: SpinalCPGConfig | None = None,
+             **rollout_kwargs) -> RolloutResult:
     """One rollout of ``body`` and ``cpg`` (built in ``conditions.scene(seed)``) under ``conditions``.
 
     ``velocity``: the config's velocity map (:func:`spinalcpg.presets.velocity_map`), needed when the
@@ -155,7 +166,10 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     :class:`~spinalcpg.brainstem.gait_choice.AutoGaitController`). ``gait_schedule``: ``(time s, gait)``
     changes of gait over the walk (:class:`~spinalcpg.brainstem.gait_choice.GaitSchedule`; the gaits
     from ``repertoire``). ``reflex_gains``: gains of some reflexes instead of their defaults
-    (:func:`~spinalcpg.reflexes.make_reflexes`). ``rollout_kwargs`` go to
+    (:func:`~spinalcpg.reflexes.make_reflexes`). ``careful``: the careful gait's config
+    (:func:`spinalcpg.presets.careful_config`, same body): with ``conditions.caution`` and no speed
+    command (the velocity map is the fast gait's) the drive names it while the ground shakes or tilts the trunk (:class:`~spinalcpg.brainstem.caution.TerrainCaution`,
+    the repertoire's :data:`~spinalcpg.brainstem.caution.CAREFUL_GAIT`). ``rollout_kwargs`` go to
     :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
@@ -171,7 +185,12 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
         drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
     if gait_schedule is not None:
         drive = GaitSchedule(gait_schedule, drive)
-    return run_rollout(body, cpg, seconds, seed, perturbation=perturbation,
-                       descending=drive, gaits=None if repertoire is None else repertoire.configs,
+    gaits, entry_s = None if repertoire is None else dict(repertoire.configs), None
+    if careful is not None and conditions.caution and conditions.speed_mps is None:
+        home = gait_name(cpg.config.phase_offsets) or "own"
+        gaits = {home: cpg.config, **(gaits or {}), CAREFUL_GAIT: careful}
+        drive, entry_s = TerrainCaution(home, body.control_dt, drive), {CAREFUL_GAIT: CAREFUL_ENTRY_S}
+    return run_rollout(body, cpg, seconds, seed, perturbation=perturbation, descending=drive, gaits=gaits,
+                       gait_entry_s=entry_s,
                        reflexes=make_reflexes(conditions.reflexes, body, cpg, reflex_gains), disturbances=disturbances,
                        start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)

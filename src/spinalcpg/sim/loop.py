@@ -105,6 +105,9 @@ class CPGStage:
             :func:`spinalcpg.presets.gait_repertoire`); None: the drive may not name a gait.
         transition_s: duration of a gait change (s, >= 0); default
             :data:`~spinalcpg.cpg.gaits.GAIT_TRANSITION_S`.
+        entry_s: gait name -> the duration of a change into that gait instead (s, >= 0), e.g.
+            terrain caution's quick entry into its careful gait
+            (:data:`~spinalcpg.brainstem.caution.CAREFUL_ENTRY_S`); None: none.
 
     Attributes:
         gait: the gait walked (or morphed into) now, by name; None if the CPG's offsets
@@ -113,11 +116,14 @@ class CPGStage:
 
     def __init__(self, cpg: SpinalCPG, dt: float, tendons: bool,
                  gaits: Mapping[str, SpinalCPGConfig] | None = None,
-                 transition_s: float = GAIT_TRANSITION_S) -> None:
+                 transition_s: float = GAIT_TRANSITION_S, entry_s: Mapping[str, float] | None = None) -> None:
         check_number("transition_s", transition_s, 0.0, math.inf, unit="s")
+        for gait, seconds in (entry_s or {}).items():
+            check_number(f"entry_s[{gait!r}]", seconds, 0.0, math.inf, unit="s")
         self.cpg, self.dt, self.tendons = cpg, dt, tendons
         self.gaits = dict(gaits or {})
         self.transition_s = float(transition_s)
+        self.entry_s = {gait: float(seconds) for gait, seconds in (entry_s or {}).items()}
         self.gait = gait_name(cpg.config.phase_offsets)
 
     def reset(self) -> None:
@@ -129,7 +135,7 @@ class CPGStage:
         if wanted is not None and wanted != self.gait:
             if wanted not in self.gaits:
                 raise ValueError(f"drive.gait must be one of the repertoire {sorted(self.gaits)}, got {wanted!r}")
-            self.cpg.set_config(self.gaits[wanted], self.transition_s)
+            self.cpg.set_config(self.gaits[wanted], self.entry_s.get(wanted, self.transition_s))
             self.gait = wanted
         command = self.cpg.step(self.dt, signals.drive, signals.feedback, self.tendons)
         signals.cpg_command = signals.command = command
@@ -224,7 +230,8 @@ class ControlLoop:
 def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | DescendingFn = Drive(),  # noqa: B008
                     reflexes: Sequence[Stage] = (), motor: MotorFn | None = None,
                     feedback_delay_s: float = 0.0,
-                    gaits: Mapping[str, SpinalCPGConfig] | None = None) -> list[Stage]:
+                    gaits: Mapping[str, SpinalCPGConfig] | None = None,
+                    gait_entry_s: Mapping[str, float] | None = None) -> list[Stage]:
     """The usual stage list: [sensory delay], brainstem, sensory feedback, CPG, ``reflexes``, the gate's motor.
 
     Reflexes (:class:`spinalcpg.reflexes.Reflex`) that feed the oscillators
@@ -232,7 +239,7 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     stage before the CPG; every reflex then runs after the CPG, in the given order
     (its command correction). Any other stage in ``reflexes`` runs after the CPG.
     With ``feedback_delay_s`` > 0 a :class:`~spinalcpg.reflexes.SensoryDelay` comes first.
-    ``gaits``: the CPG stage's gait repertoire (see :class:`CPGStage`).
+    ``gaits``, ``gait_entry_s``: the CPG stage's gait repertoire and its quicker entries (see :class:`CPGStage`).
     """
     check_layout(body, cpg)
     feeding = [r for r in reflexes if isinstance(r, Reflex) and type(r).phase_shift is not Reflex.phase_shift]
@@ -240,7 +247,7 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     stages.append(BrainstemStage(descending))
     if feeding:
         stages.append(SensoryFeedback(feeding))
-    stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons", gaits))
+    stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons", gaits, entry_s=gait_entry_s))
     stages.extend(reflexes)
     if motor is not None:
         stages.append(MotorStage(motor))

@@ -81,6 +81,7 @@ def run_rollout(
     start: str = "upright",
     feedback_delay_s: float = 0.0,
     gaits: Mapping[str, SpinalCPGConfig] | None = None,
+    gait_entry_s: Mapping[str, float] | None = None,
     perturbation: float = 0.0,
     auto_reset: bool = False,
     stop_on_fall: bool = False,
@@ -110,6 +111,8 @@ def run_rollout(
         feedback_delay_s: sensory delay of every stage (s, [0, 1]; :class:`~spinalcpg.reflexes.SensoryDelay`).
         gaits: the gait repertoire a drive's ``gait`` chooses from (gait -> config;
             :class:`~spinalcpg.sim.loop.CPGStage`), or None.
+        gait_entry_s: gait -> duration of a change into it (s), where not the usual
+            (:class:`~spinalcpg.sim.loop.CPGStage`'s ``entry_s``), or None.
         perturbation: start perturbation scale 0..1 (see ``MujocoBody.reset``).
         auto_reset: after a fall, reset the robot and the CPG and go on.
         stop_on_fall: end the rollout at the first fall (the duration stays
@@ -135,7 +138,8 @@ def run_rollout(
             f"dt {dt!r} s does not match the body's control period {body.control_dt!r} s"
         )
     if stages is None:
-        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s, gaits)  # checks the layout
+        stages = standard_stages(body, cpg, descending, reflexes, motor, feedback_delay_s, gaits,
+                                 gait_entry_s)  # checks the layout
     else:
         check_layout(body, cpg)
     loop = ControlLoop(body, stages)

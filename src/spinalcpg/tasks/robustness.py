@@ -1,5 +1,9 @@
 """The robustness table: success rate against difficulty, with the reflexes on, off, and each off in turn.
 
+Terrain caution (:mod:`spinalcpg.brainstem.caution`, the careful gait where the robot ships one)
+is on in every reflex set but ``none`` (open loop: nothing feels the ground); the row
+``default, no caution`` shows what it buys.
+
 Each condition of :data:`CONDITIONS` is a :class:`~spinalcpg.sim.conditions.Conditions`
 plus its success rule, run for ``seeds`` seeds (a random terrain and start per
 seed) with each reflex set:
@@ -21,6 +25,7 @@ from dataclasses import dataclass, replace
 import numpy as np
 
 from spinalcpg.bodies.falls import righted
+from spinalcpg.presets import careful_config
 from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES
 from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.tasks.walk import walker_for
@@ -58,21 +63,25 @@ CONDITIONS: tuple[Condition, ...] = (
 CONDITION_NAMES: tuple[str, ...] = tuple(c.name for c in CONDITIONS)
 
 
-def reflex_sets(ablation: bool) -> list[tuple[str, tuple[str, ...]]]:
-    """``(label, reflex names)``: the defaults, none and all; with ``ablation`` also each reflex alone
-    (``only:NAME``) and all but each one (``-NAME``): what each buys, and what the others lose without it."""
-    sets = [("default", DEFAULT_REFLEXES), ("none", ()), ("all", tuple(REFLEXES))]
+def reflex_sets(ablation: bool) -> list[tuple[str, tuple[str, ...], bool]]:
+    """``(label, reflex names, caution)``: the defaults, none (and no caution), all, the defaults without
+    caution; with ``ablation`` also each reflex alone (``only:NAME``) and all but each one (``-NAME``):
+    what each buys, and what the others lose without it."""
+    sets = [("default", DEFAULT_REFLEXES, True), ("none", (), False), ("all", tuple(REFLEXES), True),
+            ("default, no caution", DEFAULT_REFLEXES, False)]
     if ablation:
-        sets += [(f"only:{name}", (name,)) for name in REFLEXES]
-        sets += [(f"-{name}", tuple(n for n in REFLEXES if n != name)) for name in REFLEXES]
+        sets += [(f"only:{name}", (name,), True) for name in REFLEXES]
+        sets += [(f"-{name}", tuple(n for n in REFLEXES if n != name), True) for name in REFLEXES]
     return sets
 
 
 def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: int, seconds: float,
-             config_path: str | None = None, variant: str | None = None) -> dict:
-    """One rollout of a table cell: ``{"success": bool, "speed_mps": float, "falls": int}`` (pure, for backends)."""
+             config_path: str | None = None, variant: str | None = None, caution: bool = True) -> dict:
+    """One rollout of a table cell: ``{"success": bool, "speed_mps": float, "falls": int}`` (pure, for backends).
+
+    ``caution``: terrain caution with the robot's careful gait, where it ships one for the config."""
     row = CONDITIONS[CONDITION_NAMES.index(condition_name)]
-    conditions = replace(row.conditions, reflexes=reflexes)
+    conditions = replace(row.conditions, reflexes=reflexes, caution=caution)
     if row.payload_fraction:
         conditions = replace(conditions, payload_kg=row.payload_fraction * _robot_mass(robot, config_path, variant))
     body, cpg, _ = walker_for(robot, conditions, seed, config_path=config_path, variant=variant)
@@ -82,7 +91,8 @@ def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: i
         other_contact[0] += b.other_ground_contact()
 
     righting = row.rule == "righted"
-    result = run_walk(body, cpg, conditions, seconds, seed, record=righting, stop_on_fall=not righting,
+    careful = careful_config(robot, None, config_path, variant) if caution else None
+    result = run_walk(body, cpg, conditions, seconds, seed, record=righting, stop_on_fall=not righting, careful=careful,
                       on_step=count_other_contact if row.rule == "survive_clean" else None)
     if righting:
         trace = result.trace
@@ -112,9 +122,9 @@ def robustness_table(robot: str, backend, *, seeds: int = 10, seconds: float = 2
     for row in rows:
         n = 5 * seeds if row.rule == "righted" else seeds
         length = min(seconds, 6.0) if row.rule == "righted" else seconds
-        for label, names in reflex_sets(ablation):
+        for label, names, caution in reflex_sets(ablation):
             cells.append((row, label, names, n))
-            work += [(robot, row.name, names, seed, length, config_path, variant) for seed in range(n)]
+            work += [(robot, row.name, names, seed, length, config_path, variant, caution) for seed in range(n)]
     results = iter(backend.map(evaluate, work))
     table = []
     for row, label, names, n in cells:
