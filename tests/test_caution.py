@@ -64,7 +64,8 @@ def test_the_start_wobble_is_no_terrain_and_the_wrapped_gait_is_kept():
 
 def test_a_turn_raises_the_thresholds():
     gains = CautionGains(calm_s=0.0, settle_s=0.0)
-    straight, turning = TerrainCaution("trot", DT, Drive(), gains), TerrainCaution("trot", DT, Drive(steering=-1.0), gains)
+    straight = TerrainCaution("trot", DT, Drive(), gains)
+    turning = TerrainCaution("trot", DT, Drive(steering=-1.0), gains)
     for caution in (straight, turning):
         _run(caution, 0.0, 0.1)
     assert _run(straight, 0.1, 1.0, roll_rate=2.0)[-1] == CAREFUL_GAIT

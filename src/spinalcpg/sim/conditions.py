@@ -168,7 +168,8 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     from ``repertoire``). ``reflex_gains``: gains of some reflexes instead of their defaults
     (:func:`~spinalcpg.reflexes.make_reflexes`). ``careful``: the careful gait's config
     (:func:`spinalcpg.presets.careful_config`, same body): with ``conditions.caution`` and no speed
-    command (the velocity map is the fast gait's) the drive names it while the ground shakes or tilts the trunk (:class:`~spinalcpg.brainstem.caution.TerrainCaution`,
+    command (the velocity map is the fast gait's) the drive names it while the ground shakes or tilts
+    the trunk (:class:`~spinalcpg.brainstem.caution.TerrainCaution`,
     the repertoire's :data:`~spinalcpg.brainstem.caution.CAREFUL_GAIT`). ``rollout_kwargs`` go to
     :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
