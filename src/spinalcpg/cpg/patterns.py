@@ -273,7 +273,7 @@ class CommandMap:
             stride = c.steering_stride_gain * LEG_SIDE[leg]
             for row in (hip_row, (3 + terms) * N_LEGS + leg):
                 self.per_steering[row, col[1]] = stride * self.straight[row, col[1]]
-        #: per-leg blocks ``(channel, leg, slot)`` of the two matrices (see :meth:`per_leg`)
+        #: per-leg blocks ``(leg, slot, channel)`` of the two matrices (see :meth:`per_leg`)
         self.straight_blocks = self.per_leg(self.straight)
         self.steering_blocks = self.per_leg(self.per_steering)
         used = self.straight_blocks != 0
@@ -281,7 +281,7 @@ class CommandMap:
         #: per joint slot, the channels that contribute to it, without / with steering
         self.slot_channels = {False: _channels_per_slot(used), True: _channels_per_slot(used_steered)}
         #: the terms t whose rectified channel max(S_t, 0) this map reads
-        self.rectified = [t for t in range(terms) if used_steered[3 + terms + t].any()]
+        self.rectified = [t for t in range(terms) if used_steered[:, :, 3 + terms + t].any()]
         self._cast: dict[np.dtype, tuple[np.ndarray, np.ndarray]] = {}
         wave_bounds = waveform_map(c, terms).bounds
         self.bound_straight = _bound(self.straight, terms, wave_bounds)
@@ -307,11 +307,12 @@ class CommandMap:
 
     @staticmethod
     def per_leg(matrix: np.ndarray) -> np.ndarray:
-        """A command matrix's per-leg blocks ``(channel, leg, slot)``: commands are per leg
-        (the matrix is block-diagonal in the legs), ``command[leg, j] = sum over channels of
-        blocks[channel, leg, j] x table[channel, leg]``."""
+        """A command matrix's per-leg blocks ``(leg, slot, channel)``, contiguous: commands are per
+        leg (the matrix is block-diagonal in the legs), ``command[leg, j] = sum over channels of
+        blocks[leg, j, channel] x table[channel, leg]``: one ``(J, C) @ (C, N)`` product per leg."""
         legs = np.arange(N_LEGS)
-        return matrix.reshape(-1, N_LEGS, N_LEGS, matrix.shape[1] // N_LEGS)[:, legs, legs, :]
+        blocks = matrix.reshape(-1, N_LEGS, N_LEGS, matrix.shape[1] // N_LEGS)[:, legs, legs, :]
+        return np.ascontiguousarray(blocks.transpose(1, 2, 0))
 
     def may_clip(self, amplitude, steering) -> bool:
         """Whether some command could leave [-1, 1] (conservative: False guarantees it cannot)."""
@@ -321,8 +322,8 @@ class CommandMap:
 
 
 def _channels_per_slot(used: np.ndarray) -> list[list[int]]:
-    """For each slot j of ``used`` ``(channel, leg, slot)``, the channels used by some leg."""
-    return [np.flatnonzero(used[:, :, j].any(axis=1)).tolist() for j in range(used.shape[-1])]
+    """For each slot j of ``used`` ``(leg, slot, channel)``, the channels used by some leg."""
+    return [np.flatnonzero(used[:, j, :].any(axis=0)).tolist() for j in range(used.shape[1])]
 
 
 def _bound(k: np.ndarray, terms: int, wave_bounds: np.ndarray) -> float:

@@ -18,10 +18,12 @@ Two strategies give the same numbers (to rounding). Below
 :data:`ELEMENTWISE_MIN_BATCH` robots numpy's per-call overhead dominates, so the
 read-out is folded into the step's matrix product and ``K`` is applied as one
 dense product. From that batch size on, per-element work dominates: the
-read-out is evaluated per channel, ``K`` (which is block-diagonal in the legs
-and mostly zeros) is applied term by term (:meth:`~spinalcpg.cpg.patterns.CommandMap.per_leg`),
-and the norm uses ``sqrt(x^2 + y^2)`` (vectorised) rather than ``np.hypot``
-(libm, about 10x slower per element). Such batches may run in float32.
+read-out is evaluated per channel, ``K`` (which is block-diagonal in the legs and
+mostly zeros) is applied per leg (:meth:`~spinalcpg.cpg.patterns.CommandMap.per_leg`: one small
+product per leg in float32, term by term in float64),
+the norm uses ``sqrt(x^2 + y^2)`` (vectorised) rather than ``np.hypot``
+(libm, about 10x slower per element), and ``np.clip`` clips and rectifies (``np.minimum`` and
+``np.maximum`` are 2 to 6x slower per element on large float32 arrays). Such batches may run in float32.
 """
 
 from __future__ import annotations
@@ -148,7 +150,10 @@ class WaveformTable:
         # cos <= 1 exactly after the division (the norm is >= |cos| as rounded), so no NaN
         np.sqrt(np.subtract(1.0, self._cos, out=self._bump), out=self._bump)
         for wave, rect in self._rectify:
-            np.maximum(wave, 0.0, out=rect)
+            if self.elementwise:  # the same numbers; np.maximum is 2x slower on large arrays (float32)
+                np.clip(wave, 0.0, np.inf, out=rect)
+            else:  # np.clip's call overhead is 2x np.maximum's
+                np.maximum(wave, 0.0, out=rect)
 
     def _warped_waves(self) -> None:
         """The warped waves: :attr:`WaveformMap.weights` times the powers of the normalised phasor."""
@@ -242,14 +247,24 @@ def commands(table: WaveformTable, cmap: CommandMap, amplitude, steering,
             out = out.astype(table.dtype, copy=False)  # the maps are float64
         may_clip = cmap.may_clip(amplitude, steering)
     if may_clip:
-        np.minimum(out, 1.0, out=out)
-        np.maximum(out, -1.0, out=out)
+        if table.elementwise:  # one pass, vectorised: 6x faster here than np.minimum + np.maximum
+            np.clip(out, -1.0, 1.0, out=out)
+        else:  # small: half np.clip's call overhead
+            np.minimum(out, 1.0, out=out)
+            np.maximum(out, -1.0, out=out)
     return out
 
 
 def _apply_per_leg(table: WaveformTable, slot_channels: list[list[int]], blocks: np.ndarray) -> np.ndarray:
-    """``(N, 4 J)`` (a transposed ``(4, J, N)`` array) from per-leg blocks ``(channel, leg, J)``."""
+    """``(N, 4 J)`` (a transposed ``(4, J, N)`` array) from per-leg blocks ``(leg, J, channel)``.
+
+    In float32, one ``(J, C) @ (C, N)`` product per leg over the table's ``(channel, leg, N)``
+    values (3x faster than the loop for 4096 robots); in float64, where that product is bound by
+    memory (1.5x slower than the loop), a multiply-add per slot and used channel (``slot_channels``).
+    """
     values, n = table.values, table.values.shape[-1]
+    if table.dtype == np.float32:
+        return np.matmul(blocks, values.transpose(1, 0, 2)).reshape(-1, n).T
     out = np.empty((N_LEGS, len(slot_channels), n), table.dtype)
     scratch = table._scratch
     for j, channels in enumerate(slot_channels):
@@ -258,9 +273,9 @@ def _apply_per_leg(table: WaveformTable, slot_channels: list[list[int]], blocks:
             target[...] = 0.0
             continue
         first, *rest = channels
-        np.multiply(values[first], blocks[first, :, j, None], out=target)
+        np.multiply(values[first], blocks[:, j, first, None], out=target)
         for ch in rest:
-            target += np.multiply(values[ch], blocks[ch, :, j, None], out=scratch)
+            target += np.multiply(values[ch], blocks[:, j, ch, None], out=scratch)
     return out.reshape(-1, n).T
 
 
