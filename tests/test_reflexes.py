@@ -12,6 +12,7 @@ from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, make_reflexes, reflex_names
+from spinalcpg.reflexes.base import HillRelief
 from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture, PostureGains
 from spinalcpg.reflexes.righting import Righting, RightingGains, RightingPose
@@ -64,6 +65,27 @@ def test_an_adapting_posture_reflex_answers_a_tilt_but_lets_a_held_one_go():
     for signals in held:
         level(signals)
     assert np.abs(held[-1].command).max() == pytest.approx(corrections[0], rel=0.05)
+
+
+def test_a_climb_turns_posture_and_sway_down_and_a_descent_does_not():
+    def held(reflex, seconds: float, **state) -> list[float]:
+        out = []
+        for _ in range(round(seconds / 0.01)):
+            signals = _signals(**state)
+            reflex(signals)
+            out.append(float(np.abs(signals.command).max()))
+        return out
+
+    climb = held(Posture(_walker()), 4.0, pitch=-0.2)  # nose up, held: a 11 deg climb
+    assert climb[0] > 0.1 and climb[-1] == 0.0  # corrected at once, off once the pitch is sustained
+    assert held(Posture(_walker()), 0.2, pitch=-0.2)[-1] > 0.1  # a brief nose-up is still a disturbance
+    assert held(Posture(_walker()), 4.0, pitch=0.2)[-1] > 0.1  # downhill: whole
+    assert held(Posture(_walker(), PostureGains(hill_off_rad=0.0)), 4.0, pitch=-0.2)[-1] > 0.1  # relief off
+    rocking = {"pitch": -0.2, "angular_velocity": np.array([3.0, 0.0, 0.0])}
+    assert held(_sway(), 4.0, **rocking)[-1] == 0.0  # on a climb the trot's rocking is no push
+    assert held(_sway(), 0.2, **rocking)[-1] > 0.0
+    relief = HillRelief(0.01, 0.15)
+    assert relief(-0.05) == 1.0 and relief.pitch == pytest.approx(-0.05 * (1 - np.exp(-0.01)))
 
 
 def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():

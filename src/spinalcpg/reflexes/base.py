@@ -101,6 +101,39 @@ class Walker:
         return math.pi * self.cpg.config.duty_factor
 
 
+#: Time constant of the sustained pitch that :class:`HillRelief` reads (s): a hill, not a stride's rocking.
+HILL_TAU_S: float = 1.0
+
+
+class HillRelief:
+    """The share of a reflex left on a climb: ``clip(2 + 2 min(p, 0) / off_rad, 0, 1)``, ``p`` the sustained pitch.
+
+    ``p`` is the IMU's pitch (rad, + nose down) low-passed with :data:`HILL_TAU_S`; ``off_rad`` (rad,
+    > 0; 0 turns the relief off: always 1) is the nose-up pitch at which the reflex is off; below half
+    of it the reflex is whole (a walker's own lean: the Go2's trot 1 deg, the dm quadruped's -2.5, the
+    Ant's -1.2 on flat ground). On a climb the trunk's pitch is the ground's, not a disturbance: a
+    reflex that levels the trunk or answers its rocking there pushes it back down the slope (the Go2's
+    careful trot climbs 15 deg at 0.67 m/s with the righting reflex alone, at -0.19 with posture and
+    sway). Downhill the reflexes stay whole: turned down there too, the Go2 with terrain caution lost
+    2 and 1 of 10 descents of 15 deg (seeds 0-9, 10-19) where they kept it up.
+    """
+
+    def __init__(self, dt: float, off_rad: float) -> None:
+        self.off_rad = float(off_rad)
+        self._follow = 1.0 - math.exp(-dt / HILL_TAU_S)
+        self.pitch = 0.0
+
+    def reset(self) -> None:
+        self.pitch = 0.0
+
+    def __call__(self, pitch: float) -> float:
+        """Update with this step's pitch (rad); the share (0..1) of the reflex to apply."""
+        self.pitch += (pitch - self.pitch) * self._follow
+        if not self.off_rad:
+            return 1.0
+        return min(max(2.0 + 2.0 * min(self.pitch, 0.0) / self.off_rad, 0.0), 1.0)
+
+
 class Reflex:
     """Base of the reflexes: no phase shift, no command correction, nothing to reset (override what applies).
 

@@ -26,7 +26,8 @@ Descending modulation: a turn's lean is wanted, not a disturbance, so the
 corrections are scaled by ``1 - steering_relief x |steering|`` (the drive's
 steering; reflex gains are set by descending commands in animals too, e.g.
 Prochazka 1989). Measured on the evolved Go2 trot: without the relief the reflex
-tips the robot over in hard turns (steering +-1).
+tips the robot over in hard turns (steering +-1). A climb, sensed as a sustained nose-up pitch, turns
+it down too (:class:`~spinalcpg.reflexes.base.HillRelief`, off at ``hill_off_rad``).
 """
 
 from __future__ import annotations
@@ -37,7 +38,7 @@ import numpy as np
 
 from spinalcpg.conventions import LEG_FORE_AFT, LEG_SIDE
 from spinalcpg.params import check_fields, param
-from spinalcpg.reflexes.base import Reflex, Walker
+from spinalcpg.reflexes.base import HillRelief, Reflex, Walker
 
 
 @dataclass(frozen=True)
@@ -55,6 +56,8 @@ class PostureGains:
         steering_relief: how much the drive's steering turns the reflex down [-, [0, 1]]; default 1.
         adapt_s: time constant of the attitude reference [s, [0, 30]]; default 0 (level against
             gravity, no adaptation).
+        hill_off_rad: sustained nose-up pitch (a climb) at which the reflex is off [rad, [0, 1.5]];
+            default 0.15 (8.6 deg; whole below half of it; 0: never turned down by a climb).
     """
 
     roll_gain: float = param(1.0, "1/rad", 0.0, 5.0, "leg length per rad of roll")
@@ -65,6 +68,7 @@ class PostureGains:
     limit: float = param(0.4, "-", 0.0, 1.0, "largest correction")
     steering_relief: float = param(1.0, "-", 0.0, 1.0, "reflex turned down per unit |steering|")
     adapt_s: float = param(0.0, "s", 0.0, 30.0, "time constant of the attitude reference (0: none)")
+    hill_off_rad: float = param(0.15, "rad", 0.0, 1.5, "sustained nose-up pitch that turns it off (0: never)")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -90,16 +94,18 @@ class Posture(Reflex):
         self._roll_peak, self._pitch_peak = float(np.abs(self._roll_map).max()), float(np.abs(self._pitch_map).max())
         self._follow = min(walker.dt / gains.adapt_s, 1.0) if gains.adapt_s > 0.0 else 0.0
         self._roll_ref = self._pitch_ref = 0.0
+        self._hill = HillRelief(walker.dt, gains.hill_off_rad)
 
     def reset(self) -> None:
         self._roll_ref = self._pitch_ref = 0.0
+        self._hill.reset()
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
         if self._follow:
             self._roll_ref += (s.roll - self._roll_ref) * self._follow
             self._pitch_ref += (s.pitch - self._pitch_ref) * self._follow
-        scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
+        scale = (1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)) * self._hill(s.pitch)
         if scale <= 0.0:
             return
         roll_rate, pitch_rate, _ = s.angular_velocity.tolist()

@@ -37,7 +37,9 @@ sinking side extend and those of the rising side shorten; and the swing feet
 of the side the trunk moves toward are lifted (``v`` > 0 shortens the left swing
 legs), so they do not catch the ground early. Descending modulation, as in the
 posture reflex: every correction is scaled by ``1 - steering_relief x |steering|``
-(none from ``|steering|`` 0.25 at the default), as a turn rolls the trunk too. Measured on the Go2 (README,
+(none from ``|steering|`` 0.25 at the default), as a turn rolls the trunk too, and by a climb, sensed
+as a sustained nose-up pitch (:class:`~spinalcpg.reflexes.base.HillRelief`: on a climb the trot rocks past
+the trigger, and the reflex, once on, keeps the Go2 from climbing). Measured on the Go2 (README,
 "Reflexes"): without it a 1.5 m/s kick lands the diagonal pair sideways, sets the
 trunk rolling at 3 rad/s toward the kick, and the swing foot of that side hits
 the ground: the robot vaults over it, side and nose down, within 0.4 s.
@@ -62,7 +64,7 @@ import numpy as np
 
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.params import check_fields, param
-from spinalcpg.reflexes.base import Reflex, Walker
+from spinalcpg.reflexes.base import HillRelief, Reflex, Walker
 
 
 @dataclass(frozen=True)
@@ -80,6 +82,8 @@ class SwayGains:
         limit: largest correction of any one command [-, [0, 1]]; default 1.
         steering_relief: how much the drive's steering turns the reflex down [-, [0, 10]]; default 4
             (off from ``|steering|`` 0.25: a turn's roll is wanted, and the reflex would straighten it).
+        hill_off_rad: sustained nose-up pitch (a climb) at which the reflex is off [rad, [0, 1.5]];
+            default 0.15 (8.6 deg; whole below half of it; 0: never turned down by a climb).
     """
 
     trigger: float = param(1.4, "rad/s", 0.0, 10.0, "roll rate that switches it on", open_low=True)
@@ -90,6 +94,7 @@ class SwayGains:
     lift_gain: float = param(1.5, "s/m", 0.0, 5.0, "swing leg length per m/s of lateral velocity")
     limit: float = param(1.0, "-", 0.0, 1.0, "largest correction")
     steering_relief: float = param(4.0, "-", 0.0, 10.0, "reflex turned down per unit |steering|")
+    hill_off_rad: float = param(0.15, "rad", 0.0, 1.5, "sustained nose-up pitch that turns it off (0: never)")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -109,9 +114,11 @@ class Sway(Reflex):
         self._length = walker.slot(walker.length_slot).tolist()
         self._side = LEG_SIDE.tolist()
         self._zeros = [0.0] * walker.n_commands
+        self._hill = HillRelief(walker.dt, gains.hill_off_rad)
         self.reset()
 
     def reset(self) -> None:
+        self._hill.reset()
         self.on_s = 0.0  # time left on (s)
         self.lateral_velocity = 0.0  # the odometry's last estimate (m/s, + left)
 
@@ -129,7 +136,7 @@ class Sway(Reflex):
         if not self._active:
             return
         g, s = self.gains, signals.state
-        scale = 1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)
+        scale = (1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)) * self._hill(s.pitch)
         if scale <= 0.0:
             self.on_s = 0.0
             return
