@@ -50,7 +50,7 @@ from spinalcpg.params import check_fields, check_number, param
 #: The repertoire key of the careful gait (:class:`~spinalcpg.sim.loop.CPGStage`).
 CAREFUL_GAIT = "careful"
 #: Duration of the morph into the careful gait (s), quicker than a gait change's 0.8 s: the fast
-#: gait slipping on friction 0.3 fell in the morph (Go2, seeds 0-19 x 20 s: 0.8 s 2/20 survived,
+#: gait slipping on friction 0.3 fell in the morph (Go2, seeds 0-19 x 20 s: 0.8 s 3/20 survived,
 #: 0.3 s 0/10, 0.15 s 16/20, 0.1 s 4/10); the morph back to the fast gait takes the usual time.
 CAREFUL_ENTRY_S: float = 0.15
 
