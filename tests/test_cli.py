@@ -25,6 +25,17 @@ def test_walk_json_has_the_documented_keys(tmp_path, capsys):
     assert "mean forward speed" in printed and "falls" in printed
 
 
+def test_walk_reports_terrain_caution_and_can_switch_it_off(tmp_path, capsys):
+    out = tmp_path / "walk.json"
+    assert main(["walk", "--seconds", "4", "--json", str(out)]) == 0
+    assert json.loads(out.read_text())["gaits"] == ["careful", "trot"]  # careful at the start, fast once calm
+    assert "careful from 0.0 s, trot from" in capsys.readouterr().out
+    assert main(["walk", "--seconds", "1", "--caution", "off", "--json", str(out)]) == 0
+    doc = json.loads(out.read_text())
+    assert doc["gaits"] == ["trot"] and "no caution" in doc["conditions"]
+    assert "terrain caution" not in capsys.readouterr().out
+
+
 def test_walk_several_seeds(tmp_path, capsys):
     assert main(["walk", "--seconds", "1", "--seeds", "2"]) == 0
     assert "0 in 2 runs" in capsys.readouterr().out

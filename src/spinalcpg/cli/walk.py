@@ -124,7 +124,7 @@ def run(args) -> int:
             results.append(run_walk(
                 body, cpg, conditions, args.seconds, seed,
                 perturbation=args.perturbation,
-                record=(args.plot is not None and first) or commanded or repertoire is not None,
+                record=(args.plot is not None and first) or commanded or repertoire is not None or careful is not None,
                 progress=video is None and args.seeds == 1 and args.seconds >= 60.0,
                 on_step=video if first else None, velocity=velocity,
                 repertoire=repertoire, gait_schedule=schedule or None, careful=careful,
@@ -135,6 +135,9 @@ def run(args) -> int:
              f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}\n"
              f"  conditions: {conditions.label}")
     print_summary(title, results)
+    if careful is not None:
+        changes = ", ".join(f"{g} from {t:.1f} s" for t, g in _gait_changes(results[0].trace))
+        print(f"  {'terrain caution, seed ' + str(args.seed):<30}{changes}")
     tracked = None
     if commanded:
         tracked = np.array([steady_turn(r.trace, args.settle) for r in results])  # (yaw rate, speed) per seed
@@ -154,7 +157,8 @@ def run(args) -> int:
                           perturbation=args.perturbation, conditions=conditions.label,
                           reflexes=list(conditions.reflexes))
         named = gait_name(cpg.config.phase_offsets)
-        doc["gaits"] = results[0].trace.gait_sequence() if repertoire is not None else [named] if named else []
+        walked = repertoire is not None or careful is not None
+        doc["gaits"] = results[0].trace.gait_sequence() if walked else [named] if named else []
         if tracked is not None:
             doc.update(commanded_speed_mps=args.speed, commanded_yaw_rate_dps=args.yaw_rate,
                        steady_speed_mps=float(tracked[:, 1].mean()), steady_yaw_rate_dps=float(tracked[:, 0].mean()))
@@ -162,6 +166,12 @@ def run(args) -> int:
             doc["runs"] = [result_json(r) for r in results]
         write_json(args.json, doc)
     return 0
+
+
+def _gait_changes(trace) -> list[tuple[float, str]]:
+    """``(time s, gait)`` where the drive first named each stretch's gait."""
+    gaits = trace.gait.tolist()
+    return [(float(trace.time_s[k]), g) for k, g in enumerate(gaits) if g is not None and (k == 0 or g != gaits[k - 1])]
 
 
 def _gait_schedule(args) -> list[tuple[float, str]]:
