@@ -6,7 +6,13 @@ import numpy as np
 import pytest
 
 from spinalcpg.bodies.base import BodyState
-from spinalcpg.brainstem.caution import CAREFUL_ENTRY_S, CAREFUL_GAIT, CautionGains, TerrainCaution
+from spinalcpg.brainstem.caution import (
+    CARE_REFLEXES,
+    CAREFUL_ENTRY_S,
+    CAREFUL_GAIT,
+    CautionGains,
+    TerrainCaution,
+)
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS
@@ -125,6 +131,12 @@ def test_the_cpg_stage_enters_a_gait_in_its_own_time():
     for _ in range(round(GAIT_TRANSITION_S / DT)):
         stage(signals)
     assert cpg.config.frequency == pytest.approx(trot.frequency)
+
+
+def test_the_care_reflexes_are_registered_reflexes_off_by_default():
+    from spinalcpg.reflexes import DEFAULT_REFLEXES, reflex_names
+
+    assert reflex_names(CARE_REFLEXES) == CARE_REFLEXES and not set(CARE_REFLEXES) & set(DEFAULT_REFLEXES)
 
 
 def test_the_go2_ships_a_careful_trot_for_its_default_trot_only():

@@ -12,7 +12,7 @@ from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, make_reflexes, reflex_names
-from spinalcpg.reflexes.base import HillRelief
+from spinalcpg.reflexes.base import GaitGated, HillRelief
 from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture, PostureGains
 from spinalcpg.reflexes.righting import Righting, RightingGains, RightingPose
@@ -86,6 +86,26 @@ def test_a_climb_turns_posture_and_sway_down_and_a_descent_does_not():
     assert held(_sway(), 0.2, **rocking)[-1] > 0.0
     relief = HillRelief(0.01, 0.15)
     assert relief(-0.05) == 1.0 and relief.pitch == pytest.approx(-0.05 * (1 - np.exp(-0.01)))
+
+
+def test_a_gait_gated_reflex_acts_only_in_its_gaits_and_keeps_following_the_senses():
+    gated = GaitGated(Support(_walker()), {"careful"})
+    assert gated.name == "support"
+    loaded = dict(foot_forces=np.full(4, WEIGHT_N))  # twice the robot's weight on the feet: a payload
+    for _ in range(100):  # 1 s in the fast gait: no correction, but the load filter follows
+        signals = _signals(**loaded)
+        gated(signals)
+        assert signals.command is signals.cpg_command
+    assert gated.reflex.load_ratio > 1.8
+    careful = _signals(**loaded)
+    careful.drive = Drive(gait="careful")
+    gated(careful)
+    assert np.all(_legs(careful.command, 2) < 0)  # at once: every leg longer under the load
+    gated.reset()
+    assert gated.reflex.load_ratio == 1.0
+    feeding = GaitGated(LoadFeedback(_walker()), {"careful"})
+    touch = _signals(foot_forces=np.array([60.0, 0.0, 0.0, 0.0]))
+    assert feeding.phase_shift(touch) is None
 
 
 def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():

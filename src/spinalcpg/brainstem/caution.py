@@ -26,7 +26,9 @@ A turn rocks and leans the trunk by itself (the Go2's trot at steering 0.5 shake
 steering, ``x (1 + steering_relief x |steering|)``, as the posture reflex is turned down.
 The CPG morphs between the two as between any gaits
 (:meth:`~spinalcpg.cpg.network.BatchedSpinalCPG.set_config`), into the careful one in
-:data:`CAREFUL_ENTRY_S`.
+:data:`CAREFUL_ENTRY_S`; while the careful gait is named, the :data:`CARE_REFLEXES` act too
+(:func:`spinalcpg.sim.conditions.run_walk` adds them, gated by the gait:
+:class:`~spinalcpg.reflexes.base.GaitGated`).
 
 Measured on the Go2 (seeds 0-7, 20 s): on flat ground the default trot (2.56 m/s) and the
 careful one both rock the trunk at 0.67 rad/s RMS, tilt under 1.5 deg; on boxes,
@@ -53,6 +55,12 @@ CAREFUL_GAIT = "careful"
 #: gait slipping on friction 0.3 fell in the morph (Go2, seeds 0-19 x 20 s: 0.8 s 3/20 survived,
 #: 0.3 s 0/10, 0.15 s 16/20, 0.1 s 4/10); the morph back to the fast gait takes the usual time.
 CAREFUL_ENTRY_S: float = 0.15
+#: Reflexes (:mod:`spinalcpg.reflexes` names) on while the careful gait is walked, besides the walk's own:
+#: load and slope adaptation (``support``: longer legs under load, lean and stance push on a slope), as
+#: reflex gains are raised in cautious walking. Measured on the Go2, seeds 0-19 x 20 s, caution on: friction
+#: 0.3 16 -> 19 of 20, a 15 deg descent 19 -> 19; ``stumble`` made the ice 20/20 but the descent 13/20, ``load``
+#: the ice 11/20 (README, *Terrain caution*).
+CARE_REFLEXES: tuple[str, ...] = ("support",)
 
 
 @dataclass(frozen=True)

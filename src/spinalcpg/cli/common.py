@@ -54,9 +54,9 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
                              "(default: default)")
     parser.add_argument("--caution", default="on", choices=("on", "off"),
                         help="terrain caution: start in the careful trot, walk fast once the ground is calm, "
-                             "back to care when it shakes or tilts the trunk (for the default trot of a robot "
-                             "that ships a careful one, the Go2; not with --speed, --gait auto or --gait-sequence; "
-                             "default on)")
+                             "back to care when it shakes or tilts the trunk, the support reflex on while careful "
+                             "(for the default trot of a robot that ships a careful one, the Go2; not with --speed, "
+                             "--gait auto or --gait-sequence; default on)")
 
 
 def conditions_from(args: argparse.Namespace, steering: float = 0.0, speed_mps: float | None = None,

@@ -15,7 +15,8 @@ Terrain caution (``--caution``, on by default for the default trot where the rob
 careful one, the Go2; not with ``--gait auto`` or ``--gait-sequence``, which name their gaits, nor
 with ``--speed``, which follows the fast trot's map)
 starts the walk in the careful trot and walks fast once the ground has been calm for 2 s,
-back to care as soon as the trunk shakes or tilts (:mod:`spinalcpg.brainstem.caution`).
+back to care as soon as the trunk shakes or tilts, the support reflex on while careful
+(:mod:`spinalcpg.brainstem.caution`).
 """
 
 from __future__ import annotations

@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from spinalcpg.reflexes.base import Reflex, SensoryFeedback, Walker
+from spinalcpg.reflexes.base import GaitGated, Reflex, SensoryFeedback, Walker
 from spinalcpg.reflexes.delay import SensoryDelay
 from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture
@@ -74,5 +74,5 @@ def make_reflexes(spec, body, cpg, gains: Mapping[str, object] | None = None) ->
             for name in reflex_names(spec)]
 
 
-__all__ = ["DEFAULT_REFLEXES", "REFLEXES", "Reflex", "SensoryDelay", "SensoryFeedback", "Walker", "make_reflexes",
-           "reflex_names"]
+__all__ = ["DEFAULT_REFLEXES", "REFLEXES", "GaitGated", "Reflex", "SensoryDelay", "SensoryFeedback", "Walker",
+           "make_reflexes", "reflex_names"]

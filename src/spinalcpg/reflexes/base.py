@@ -153,6 +153,32 @@ class Reflex:
         """Correct ``signals.command`` (assign a new array)."""
 
 
+class GaitGated(Reflex):
+    """``reflex``, acting only while the drive names one of ``gaits`` (descending modulation by the gait).
+
+    The wrapped reflex runs every step, so its filters follow the senses throughout; outside those
+    gaits its command correction and phase shift are dropped. Terrain caution's careful gait turns
+    reflexes on this way (:data:`spinalcpg.brainstem.caution.CARE_REFLEXES`).
+    """
+
+    def __init__(self, reflex: Reflex, gaits) -> None:
+        self.reflex, self.gaits = reflex, frozenset(gaits)
+        self.name = reflex.name
+
+    def reset(self) -> None:
+        self.reflex.reset()
+
+    def phase_shift(self, signals) -> np.ndarray | None:
+        shift = self.reflex.phase_shift(signals)
+        return shift if signals.drive.gait in self.gaits else None
+
+    def __call__(self, signals) -> None:
+        before = signals.command
+        self.reflex(signals)
+        if signals.drive.gait not in self.gaits:
+            signals.command = before
+
+
 class SensoryFeedback:
     """The stage before the CPG: ``signals.feedback`` = the sum of the reflexes' phase shifts."""
 

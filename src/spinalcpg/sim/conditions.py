@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
-from spinalcpg.brainstem.caution import CAREFUL_ENTRY_S, CAREFUL_GAIT, TerrainCaution
+from spinalcpg.brainstem.caution import CARE_REFLEXES, CAREFUL_ENTRY_S, CAREFUL_GAIT, TerrainCaution
 from spinalcpg.brainstem.gait_choice import GaitSchedule, Repertoire
 from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.brainstem.velocity import VelocityController, check_velocity_command
@@ -25,7 +25,7 @@ from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.gaits import gait_name
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
-from spinalcpg.reflexes import make_reflexes, reflex_names
+from spinalcpg.reflexes import GaitGated, make_reflexes, reflex_names
 from spinalcpg.reflexes.delay import MAX_DELAY_S
 from spinalcpg.scenes import TERRAINS, Scene, parse_terrain
 from spinalcpg.sim.disturbances import MAX_KICK_MPS, LateralKicks
@@ -170,7 +170,8 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     (:func:`spinalcpg.presets.careful_config`, same body): with ``conditions.caution`` and no speed
     command (the velocity map is the fast gait's) the drive names it while the ground shakes or tilts
     the trunk (:class:`~spinalcpg.brainstem.caution.TerrainCaution`,
-    the repertoire's :data:`~spinalcpg.brainstem.caution.CAREFUL_GAIT`). ``rollout_kwargs`` go to
+    the repertoire's :data:`~spinalcpg.brainstem.caution.CAREFUL_GAIT`), with the
+    :data:`~spinalcpg.brainstem.caution.CARE_REFLEXES` on while it does. ``rollout_kwargs`` go to
     :func:`~spinalcpg.sim.rollout.run_rollout` (``record``, ``on_step``, ...).
     """
     disturbances = [LateralKicks(conditions.kick_mps)] if conditions.kick_mps else []
@@ -187,11 +188,14 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     if gait_schedule is not None:
         drive = GaitSchedule(gait_schedule, drive)
     gaits, entry_s = None if repertoire is None else dict(repertoire.configs), None
+    names, care = conditions.reflexes, ()
     if careful is not None and conditions.caution and conditions.speed_mps is None:
         home = gait_name(cpg.config.phase_offsets) or "own"
         gaits = {home: cpg.config, **(gaits or {}), CAREFUL_GAIT: careful}
         drive, entry_s = TerrainCaution(home, body.control_dt, drive), {CAREFUL_GAIT: CAREFUL_ENTRY_S}
+        care = tuple(n for n in CARE_REFLEXES if n not in names)
+    reflexes = [GaitGated(r, {CAREFUL_GAIT}) if r.name in care else r
+                for r in make_reflexes(names + care, body, cpg, reflex_gains)]
     return run_rollout(body, cpg, seconds, seed, perturbation=perturbation, descending=drive, gaits=gaits,
-                       gait_entry_s=entry_s,
-                       reflexes=make_reflexes(conditions.reflexes, body, cpg, reflex_gains), disturbances=disturbances,
+                       gait_entry_s=entry_s, reflexes=reflexes, disturbances=disturbances,
                        start=conditions.start, feedback_delay_s=conditions.feedback_delay_s, **rollout_kwargs)
