@@ -55,11 +55,12 @@ CAREFUL_GAIT = "careful"
 #: gait slipping on friction 0.3 fell in the morph (Go2, seeds 0-19 x 20 s: 0.8 s 3/20 survived,
 #: 0.3 s 0/10, 0.15 s 16/20, 0.1 s 4/10); the morph back to the fast gait takes the usual time.
 CAREFUL_ENTRY_S: float = 0.15
-#: Reflexes (:mod:`spinalcpg.reflexes` names) on while the careful gait is walked, besides the walk's own:
-#: load and slope adaptation (``support``: longer legs under load, lean and stance push on a slope), as
-#: reflex gains are raised in cautious walking. Measured on the Go2, seeds 0-19 x 20 s, caution on: friction
-#: 0.3 16 -> 19 of 20, a 15 deg descent 19 -> 19; ``stumble`` made the ice 20/20 but the descent 13/20, ``load``
-#: the ice 11/20 (README, *Terrain caution*).
+#: Reflexes (:mod:`spinalcpg.reflexes` names) on while the careful gait is walked, besides the walk's own,
+#: as reflex gains are raised in cautious walking: load and slope adaptation (``support``). Measured on the
+#: Go2, seeds 0-19 x 20 s, caution on, friction 0.3 / a 15 deg descent: none 16 / 19 of 20, ``support`` 19 / 19,
+#: ``stumble`` 20 / 13, ``stumble`` and ``support`` 20 / 19 (seeds 0-9 table: also random starts 50/50, but the
+#: 15 deg climb 10 -> 9 of 10 at 0.72 -> 0.01 m/s and friction 1.5 at 1.58 -> 0.36 m/s: survival bought by
+#: stalling), all three with ``load`` 20 / 18, ``load`` alone 11 of 20 on the ice (README, *Terrain caution*).
 CARE_REFLEXES: tuple[str, ...] = ("support",)
 
 
