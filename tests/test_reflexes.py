@@ -106,6 +106,7 @@ def test_a_gait_gated_reflex_acts_only_in_its_gaits_and_keeps_following_the_sens
     feeding = GaitGated(LoadFeedback(_walker()), {"careful"})
     touch = _signals(foot_forces=np.array([60.0, 0.0, 0.0, 0.0]))
     assert feeding.phase_shift(touch) is None
+    assert feeding.feeds and not gated.feeds  # the loop feeds the oscillators only from those that do
 
 
 def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():

@@ -46,7 +46,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import BodyState
-from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.drive import Drive, descending_drive, reset_descending
 from spinalcpg.params import check_fields, check_number, param
 
 #: The repertoire key of the careful gait (:class:`~spinalcpg.sim.loop.CPGStage`).
@@ -126,12 +126,10 @@ class TerrainCaution:
     def reset(self) -> None:
         self.careful, self.shake, self.tilt = True, 0.0, 0.0
         self._rate_sq, self._calm_for, self.calm_needed_s = 0.0, 0.0, self.gains.calm_s
-        reset = getattr(self.descending, "reset", None)
-        if reset is not None and not isinstance(self.descending, Drive):
-            reset()
+        reset_descending(self.descending)
 
     def __call__(self, state: BodyState) -> Drive:
-        drive = self.descending if isinstance(self.descending, Drive) else self.descending(state)
+        drive = descending_drive(self.descending, state)
         g, k = self.gains, self._follow
         roll_rate, pitch_rate, _ = state.angular_velocity.tolist()
         self._rate_sq += (roll_rate * roll_rate + pitch_rate * pitch_rate - self._rate_sq) * k

@@ -25,7 +25,7 @@ from spinalcpg.brainstem.velocity import VelocityController, VelocityGains
 from spinalcpg.brainstem.velocity_map import VelocityMap
 from spinalcpg.conventions import GRAVITY_MPS2
 from spinalcpg.cpg.config import SpinalCPGConfig
-from spinalcpg.cpg.drive import Drive
+from spinalcpg.cpg.drive import Drive, descending_drive, reset_descending
 from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, GAITS, transition_progress
 from spinalcpg.params import check_number
 
@@ -220,12 +220,10 @@ class GaitSchedule:
         self.descending = descending
 
     def reset(self) -> None:
-        reset = getattr(self.descending, "reset", None)
-        if reset is not None and not isinstance(self.descending, Drive):
-            reset()
+        reset_descending(self.descending)
 
     def __call__(self, state: BodyState) -> Drive:
-        drive = self.descending if isinstance(self.descending, Drive) else self.descending(state)
+        drive = descending_drive(self.descending, state)
         gait = None
         for t, g in self.schedule:
             if state.time >= t:

@@ -29,6 +29,19 @@ class Drive:
     gait: str | None = None
 
 
+def descending_drive(descending, state) -> Drive:
+    """This step's drive of ``descending``: a fixed :class:`Drive` itself, or ``descending(state)``
+    (a brainstem controller, a function of the sensed state)."""
+    return descending if isinstance(descending, Drive) else descending(state)
+
+
+def reset_descending(descending) -> None:
+    """Call ``descending.reset()`` where it is a controller that has one (a fixed :class:`Drive` has no state)."""
+    reset = getattr(descending, "reset", None)
+    if reset is not None and not isinstance(descending, Drive):
+        reset()
+
+
 @dataclass(frozen=True)
 class Feedback:
     """Sensory feedback into the oscillators for one control step (from the reflex stages).

@@ -149,6 +149,12 @@ class Reflex:
         """Feedback into the oscillators this step: ``(4,)`` rad, or None."""
         return None
 
+    @property
+    def feeds(self) -> bool:
+        """Whether it feeds the oscillators (overrides :meth:`phase_shift`): the loop then runs it in
+        the :class:`SensoryFeedback` stage before the CPG."""
+        return type(self).phase_shift is not Reflex.phase_shift
+
     def __call__(self, signals) -> None:
         """Correct ``signals.command`` (assign a new array)."""
 
@@ -167,6 +173,10 @@ class GaitGated(Reflex):
 
     def reset(self) -> None:
         self.reflex.reset()
+
+    @property
+    def feeds(self) -> bool:
+        return self.reflex.feeds
 
     def phase_shift(self, signals) -> np.ndarray | None:
         shift = self.reflex.phase_shift(signals)

@@ -33,7 +33,7 @@ import numpy as np
 
 from spinalcpg.bodies.base import BodyState, MujocoBody
 from spinalcpg.cpg.config import SpinalCPGConfig
-from spinalcpg.cpg.drive import Drive, Feedback
+from spinalcpg.cpg.drive import Drive, Feedback, reset_descending
 from spinalcpg.cpg.gaits import GAIT_TRANSITION_S, gait_name
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
@@ -82,9 +82,7 @@ class BrainstemStage:
         self._fixed = descending if isinstance(descending, Drive) else None
 
     def reset(self) -> None:
-        reset = getattr(self.descending, "reset", None)
-        if self._fixed is None and reset is not None:
-            reset()
+        reset_descending(self.descending)
 
     def __call__(self, signals: Signals) -> None:
         signals.drive = self._fixed if self._fixed is not None else self.descending(signals.state)
@@ -242,7 +240,7 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     ``gaits``, ``gait_entry_s``: the CPG stage's gait repertoire and its quicker entries (see :class:`CPGStage`).
     """
     check_layout(body, cpg)
-    feeding = [r for r in reflexes if isinstance(r, Reflex) and type(r).phase_shift is not Reflex.phase_shift]
+    feeding = [r for r in reflexes if isinstance(r, Reflex) and r.feeds]
     stages: list[Stage] = [SensoryDelay(feedback_delay_s, body.control_dt)] if feedback_delay_s > 0 else []
     stages.append(BrainstemStage(descending))
     if feeding:
