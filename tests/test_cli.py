@@ -41,6 +41,12 @@ def test_walk_several_seeds(tmp_path, capsys):
     assert "0 in 2 runs" in capsys.readouterr().out
 
 
+def test_walk_from_its_back(tmp_path, capsys):
+    out = tmp_path / "back.json"
+    assert main(["walk", "--robot", "dm-quadruped", "--start", "back", "--seconds", "3", "--json", str(out)]) == 0
+    assert "back start" in capsys.readouterr().out
+
+
 @pytest.mark.parametrize(
     ("args", "message"),
     [
@@ -48,6 +54,7 @@ def test_walk_several_seeds(tmp_path, capsys):
         (["walk", "--gait", "canter"], "gait must be one of"),
         (["walk", "--config", "/nonexistent/cfg.json"], "cannot read"),
         (["walk", "--seconds", "-1"], "seconds"),
+        (["righting", "--robot", "dm-quadruped", "--from", "/nonexistent.json", "--out", "r.json"], "--from must be"),
     ],
 )
 def test_errors_are_one_line_and_exit_2(args, message):

@@ -156,8 +156,8 @@ def test_stumble_lifts_a_blocked_swing_foot_higher_and_slows_its_swing():
 
 
 def test_righting_runs_only_when_tipped_over_and_takes_its_pose_from_the_attitude():
-    back = RightingPose(0.0, 3.0, 0.0, 4.0, 0.0, -1.0)
-    side = RightingPose(1.0, -1.0, 0.0, 0.0, -0.5, 0.5)
+    back = RightingPose.from_values((0.0, 3.0, 0.0, 4.0, 0.0, -1.0))  # front and rear legs alike
+    side = RightingPose.from_values((1.0, -1.0, 0.0, 0.0, -0.5, 0.5))
     gains = RightingGains(reach=4.0, back=back, side=side, rock=RightingPose())
     reflex = Righting(_walker(), gains)
     upright = _signals()
@@ -181,10 +181,63 @@ def test_righting_runs_only_when_tipped_over_and_takes_its_pose_from_the_attitud
     assert np.all(_legs(on_left_side.command, 0)[LEFT] > 0) and np.all(_legs(on_left_side.command, 0)[RIGHT] < 0)
 
 
+def test_a_righting_pose_sets_front_and_rear_legs_apart_and_six_numbers_set_both():
+    pose = RightingPose(swing_lower=1.0, swing_lower_rear=-2.0, length_upper_rear=0.5)
+    reflex = Righting(_walker(), RightingGains(reach=3.0, back=pose, side=pose, rock=RightingPose()))
+    tipped = _signals(up_z=-1.0, roll=math.pi / 2)  # the right side is the lower one
+    reflex(tipped)
+    swing, length = _legs(tipped.command, 1), _legs(tipped.command, 2)
+    np.testing.assert_allclose(swing, np.where(RIGHT, np.where(FRONT, 1.0, -2.0), 0.0))
+    np.testing.assert_allclose(length, np.where(LEFT & REAR, 0.5, 0.0))
+    both = RightingPose.from_values((0.1, 0.2, 0.3, 0.4, 0.5, 0.6))
+    assert both.values() == (0.1, 0.2, 0.3, 0.4, 0.5, 0.6) * 2
+    with pytest.raises(ValueError, match="12 numbers"):
+        RightingPose.from_values((1.0, 2.0))
+
+
+def test_a_tilted_robot_holds_its_standing_pose_until_it_is_level_enough_to_step():
+    reflex = Righting(_walker(), RightingGains(on_up_z=0.3, stand_up_z=0.8))
+    for up_z, stands in ((0.5, True), (0.79, True), (0.81, False), (1.0, False)):
+        signals = _signals(up_z=up_z)
+        signals.command = np.full(12, 0.5)
+        reflex(signals)
+        assert not reflex.active
+        assert np.all(signals.command == 0.0) if stands else np.all(signals.command == 0.5)
+    off = Righting(_walker(), RightingGains(on_up_z=0.3, stand_up_z=0.3))  # the stand turned off
+    signals = _signals(up_z=0.5)
+    off(signals)
+    assert signals.command is signals.cpg_command
+    with pytest.raises(ValueError, match="stand_up_z"):
+        RightingGains(on_up_z=0.3, stand_up_z=0.2)
+
+
+def test_the_righting_rock_has_a_quadrature_part_a_quarter_period_ahead():
+    period = 0.8
+    gains = RightingGains(period_s=period, back=RightingPose(), side=RightingPose(),
+                          rock=RightingPose(swing_lower=1.0, swing_lower_rear=1.0),
+                          rock_cos=RightingPose(swing_upper=1.0, swing_upper_rear=1.0))
+    walker = _walker()
+    reflex = Righting(walker, gains)
+    swings = []
+    for _ in range(int(round(0.25 * period / walker.dt)) + 1):  # from the start to a quarter period
+        tipped = _signals(up_z=-1.0, roll=math.pi / 2)  # the right side is the lower one
+        reflex(tipped)
+        swings.append(_legs(tipped.command, 1))
+    first, quarter = swings[0], swings[-1]
+    np.testing.assert_allclose(first[RIGHT], 0.0, atol=1e-12)  # sin(0): the lower legs' rock at 0
+    np.testing.assert_allclose(first[LEFT], 1.0)  # cos(0): the upper legs' quadrature rock at its peak
+    np.testing.assert_allclose(quarter[RIGHT], 1.0, atol=1e-9)
+    np.testing.assert_allclose(quarter[LEFT], 0.0, atol=1e-9)
+
+
 def test_a_righting_program_is_checked_and_every_robot_has_a_valid_one():
-    gains = RightingGains(reach=3.0, period_s=1.5)
-    assert RightingGains.from_program(gains.program()) == gains
-    with pytest.raises(ValueError, match="20 numbers"):
+    gains = RightingGains(reach=3.0, period_s=1.5, rock_cos=RightingPose(swing_lower=0.25))
+    assert len(gains.program()) == 50 and RightingGains.from_program(gains.program()) == gains
+    # the older form: 6 numbers a pose (front and rear legs alike), no rock_cos
+    older = (3.0, 1.5, *(v for name in ("back", "side", "rock") for v in getattr(gains, name).values()[:6]))
+    legacy = RightingGains.from_program(older)
+    assert legacy.rock == gains.rock and legacy.back == gains.back and legacy.rock_cos == RightingPose()
+    with pytest.raises(ValueError, match="50 numbers"):
         RightingGains.from_program((1.0, 2.0))
     with pytest.raises(ValueError, match="reach"):
         RightingGains(reach=0.5)

@@ -4,6 +4,7 @@ import mujoco
 import numpy as np
 import pytest
 
+from spinalcpg.bodies.base import BACK_START_ROLL_RAD
 from spinalcpg.bodies.falls import righted
 from spinalcpg.evolution.righting import RightingSearch, search_righting
 from spinalcpg.parallel import SerialBackend
@@ -39,6 +40,30 @@ def test_most_random_starts_of_the_go2_are_righted_and_walk_on():
         trace = run_walk(body, cpg, conditions, 4.0, seed, record=True).trace
         successes += righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
     assert successes >= 6  # 47 of 50 on seeds 0-49 (README); without the reflex 10 of 50
+
+
+@pytest.mark.parametrize("robot", ["go2", "dm-quadruped", "ant"])
+def test_a_back_start_lies_the_robot_on_its_back_clear_of_the_ground(robot):
+    body, _, _ = build(robot)
+    for seed in range(3):
+        state = body.reset(np.random.default_rng(seed), start="back")
+        assert state.up_z <= -np.cos(BACK_START_ROLL_RAD) + 1e-9
+        floor = body._floor_geoms
+        assert not any(a in floor or b in floor for a, b in body.data.contact.geom[: body.data.ncon].tolist())
+    with pytest.raises(ValueError, match="rng"):
+        body.reset(start="back")
+
+
+def test_the_dm_quadruped_rolls_off_its_back_within_3_s_and_random_starts_are_righted():
+    conditions = Conditions(start="back")
+    for seed in range(2):
+        body, cpg, _ = build("dm-quadruped", scene=conditions.scene(seed))
+        trace = run_walk(body, cpg, conditions, 3.5, seed, record=True).trace
+        assert righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
+    random_start = Conditions(start="random")
+    body, cpg, _ = build("dm-quadruped", scene=random_start.scene(0))  # lands on its back (without the reflex: stays)
+    trace = run_walk(body, cpg, random_start, 4.0, 0, record=True).trace
+    assert trace.up_z.min() < -0.9 and righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
 
 
 def test_a_righting_search_writes_a_program_the_reflex_takes_and_refuses_bad_settings(tmp_path):

@@ -21,7 +21,9 @@ import numpy as np
 from spinalcpg.conventions import LEGS, attitude_from_wxyz
 
 #: How a reset may start the robot (see :meth:`MujocoBody.reset`).
-STARTS: tuple[str, ...] = ("upright", "random")
+STARTS: tuple[str, ...] = ("upright", "random", "back")
+#: A ``"back"`` start rolls the trunk half a turn about its long axis, give or take up to this much (rad).
+BACK_START_ROLL_RAD: float = 0.3
 #: A random start first places the trunk at this fraction of its standing height above the ground.
 RANDOM_START_HEIGHT_FRACTION: float = 1.0
 #: ... and raises it in steps of this much until nothing touches the ground (m).
@@ -200,7 +202,9 @@ class MujocoBody:
             start: ``"upright"`` (standing), or ``"random"``: the trunk turned to an
                 orientation drawn uniformly (often on its side or back) and raised
                 until nothing touches the ground, as dm_control's quadruped tasks
-                start; it then drops.
+                start; it then drops. ``"back"``: on its back, rolled half a turn about its
+                long axis +- a uniform :data:`BACK_START_ROLL_RAD`, raised and dropped alike
+                (the hardest case of a random start, for the righting reflex).
 
         Raises:
             ValueError: for a perturbation outside [0, 1], an unknown ``start``, or
@@ -210,13 +214,13 @@ class MujocoBody:
             raise ValueError(f"perturbation must be in [0, 1], got {perturbation!r}")
         if start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {start!r}")
-        if rng is None and (perturbation > 0.0 or start == "random"):
+        if rng is None and (perturbation > 0.0 or start != "upright"):
             raise ValueError("rng is required for a perturbed or random start")
         self._reset_pose()
         if perturbation > 0.0:
             self._perturb(rng, perturbation)
-        if start == "random":
-            self._random_orientation(rng)
+        if start != "upright":
+            self._drop_turned(rng, start)
         self._work[:] = 0.0
         mujoco.mj_forward(self.model, self.data)
         self._ctrl_from_command(np.zeros(self.n_commands))
@@ -333,11 +337,16 @@ class MujocoBody:
         mujoco.mju_mulQuat(quat, turn, d.qpos[3:7].copy())
         d.qpos[3:7] = quat
 
-    def _random_orientation(self, rng: np.random.Generator) -> None:
-        """Turn the trunk (free joint ``qpos[3:7]``) to a uniformly random orientation, then raise it
-        in steps of :data:`RAISE_STEP_M` until no geom touches the ground (dm_control's recipe)."""
+    def _drop_turned(self, rng: np.random.Generator, start: str) -> None:
+        """Turn the trunk (free joint ``qpos[3:7]``) to a uniformly random orientation (``"random"``) or onto
+        its back (``"back"``), then raise it in steps of :data:`RAISE_STEP_M` until no geom touches the
+        ground (dm_control's recipe)."""
         d = self.data
-        quat = rng.standard_normal(4)
+        if start == "random":
+            quat = rng.standard_normal(4)
+        else:
+            half_roll = 0.5 * (np.pi + rng.uniform(-BACK_START_ROLL_RAD, BACK_START_ROLL_RAD))
+            quat = np.array([np.cos(half_roll), np.sin(half_roll), 0.0, 0.0])
         d.qpos[3:7] = quat / np.linalg.norm(quat)
         d.qvel[:] = 0.0
         ground = self.ground_height(float(d.qpos[0]), float(d.qpos[1]))

@@ -94,6 +94,20 @@ ROBOTS: dict[str, Robot] = {
             profile_genes=(("yaw_neutral", -0.3, 0.0), ("yaw_scale", 0.2, 0.7), ("extend_yaw", 0.0, 0.6),
                            ("lift_neutral", 0.0, 0.12)),
             scale_genes=(("lift_scale", 0.5, 1.0), ("extend_scale", 0.3, 0.79)),
+            # the roll-over program: an open-loop rocking per actuator found by CMA-ES with the robot on its
+            # back (a scratch search, 55 generations of 16, rolls -0.3, 0, +0.3 rad) mapped onto the program's
+            # poses, refined by `spinalcpg righting --robot dm-quadruped --reach 1.67 --sigma 0.15
+            # --generations 20 --popsize 12 --starts 16` (seeds 1000-1015), then, with the stand below up_z 0.8,
+            # `... --sigma 0.2 --generations 30 --popsize 12 --starts 20` (seeds 1000-1019); README, "Righting"
+            righting=(1.67, 1.153,  # reach, period_s
+                      # back
+                      -0.799, 0.827, -0.133, -1.652, -1.627, -0.346, -1.532, -0.908, 1.569, 1.235, -0.895, 0.288,
+                      # side
+                      -1.661, 1.627, -0.856, -1.635, -1.453, 1.194, -0.558, 0.26, 1.668, 1.519, -1.562, 0.497,
+                      # rock
+                      -0.081, 1.315, 1.669, 1.158, -0.151, 0.63, 0.23, 0.509, -0.146, -0.371, -0.073, 0.909,
+                      # rock_cos
+                      -1.254, -0.46, 0.957, -0.692, 0.019, 1.496, -0.335, -1.157, -0.96, 1.441, 0.653, 1.475),
         ),
         Robot(
             name="ant",

@@ -9,6 +9,7 @@ import numpy as np
 
 from spinalcpg.atomic import check_output_path, write_json_atomic
 from spinalcpg.bodies import ROBOTS
+from spinalcpg.bodies.base import STARTS
 from spinalcpg.cpg.gaits import GAITS
 from spinalcpg.presets import maneuvering_variant
 from spinalcpg.sim.metrics import RolloutResult
@@ -43,8 +44,9 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
     parser.add_argument("--friction", type=float, default=None, metavar="MU",
                         help="ground sliding friction 0.05..3 (default: the model's)")
     parser.add_argument("--payload", type=float, default=0.0, metavar="KG", help="mass on the trunk (kg, default 0)")
-    parser.add_argument("--start", default="upright", choices=("upright", "random"),
-                        help="start standing, or in a random orientation as dm_control's tasks (default upright)")
+    parser.add_argument("--start", default="upright", choices=STARTS,
+                        help="start standing, in a random orientation as dm_control's tasks, or on its back "
+                             "(default upright)")
     parser.add_argument("--feedback-delay", type=float, default=0.0, metavar="S",
                         help="sensory delay of every control stage (s, 0..1, default 0)")
     parser.add_argument("--hold-heading", action="store_true",

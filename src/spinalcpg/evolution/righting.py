@@ -1,6 +1,6 @@
 """Search for a robot's righting program (:mod:`spinalcpg.reflexes.righting`) with CMA-ES.
 
-A program's genes are its period and three poses, 19 numbers, at a fixed
+A program's genes are its period and four poses of 12 numbers, 49 numbers, at a fixed
 ``reach`` (:meth:`~spinalcpg.reflexes.righting.RightingGains.from_program`: the
 registry's :attr:`~spinalcpg.bodies.registry.Robot.righting` prepends the reach).
 The search starts from the robot's program in the registry (or the reflex's
@@ -32,11 +32,13 @@ from spinalcpg.params import check_fields, param
 from spinalcpg.presets import build
 from spinalcpg.progress import progress_bar
 from spinalcpg.reflexes import DEFAULT_REFLEXES
-from spinalcpg.reflexes.righting import MAX_REACH, POSES, Righting, RightingGains
+from spinalcpg.reflexes.righting import MAX_REACH, Righting, RightingGains
 from spinalcpg.sim.conditions import Conditions, run_walk
 
 #: Weight of the mean up-axis z (in [-1, 1]) beside the righted fraction (in [0, 1]).
 UP_WEIGHT: float = 0.25
+#: The starts a search may use (:attr:`RightingSearch.start`).
+SEARCH_STARTS: tuple[str, ...] = ("random", "back")
 #: Bounds of the program's period (s).
 PERIOD_BOUNDS: tuple[float, float] = (0.3, 2.5)
 
@@ -55,6 +57,9 @@ class RightingSearch:
         generations: CMA-ES generations [-, [1, 10000]]; default 30.
         popsize: CMA-ES population [-, [4, 1000]]; default 10.
         sigma: CMA-ES initial step, as a fraction of ``reach`` [-, (0, 2]]; default 0.5.
+        start: ``"random"`` (default: a random orientation) or ``"back"`` (on its back, rolled up to
+            +-0.3 rad; :meth:`~spinalcpg.bodies.base.MujocoBody.reset`): the hardest starts, to find a
+            program that rolls the robot off its back before refining it on random starts.
     """
 
     reach: float = param(4.5, "-", 1.0, MAX_REACH, "largest |command| of the program")
@@ -64,19 +69,24 @@ class RightingSearch:
     generations: int = param(30, "-", 1, 10_000, "CMA-ES generations", integer=True)
     popsize: int = param(10, "-", 4, 1000, "CMA-ES population", integer=True)
     sigma: float = param(0.5, "-", 0.0, 2.0, "initial step / reach", open_low=True)
+    start: str = "random"
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.start not in SEARCH_STARTS:
+            raise ValueError(f"start must be one of {SEARCH_STARTS}, got {self.start!r}")
 
 
 def program_gains(genes, reach: float) -> RightingGains:
-    """The :class:`RightingGains` of the genes ``(period_s, back x 6, side x 6, rock x 6)`` at ``reach``."""
+    """The :class:`RightingGains` of the genes ``(period_s, back, side, rock, rock_cos x 12 each)`` at ``reach``."""
     return RightingGains.from_program((reach, *genes))
 
 
-def start_score(robot: str, genes, reach: float, seed: int, seconds: float) -> tuple[bool, float]:
-    """One random start with the program: ``(righted, mean up-axis z over the run's second half)`` (pure)."""
-    conditions = Conditions(start="random", reflexes=(*DEFAULT_REFLEXES, Righting.name))
+def start_score(robot: str, genes, reach: float, seed: int, seconds: float,
+                start: str = "random") -> tuple[bool, float]:
+    """One ``start`` (random or on its back) with the program: ``(righted, mean up-axis z over the run's
+    second half)`` (pure)."""
+    conditions = Conditions(start=start, reflexes=(*DEFAULT_REFLEXES, Righting.name))
     body, cpg, _ = build(robot, scene=conditions.scene(seed))
     result = run_walk(body, cpg, conditions, seconds, seed, record=True,
                       reflex_gains={Righting.name: program_gains(genes, reach)})
@@ -85,13 +95,19 @@ def start_score(robot: str, genes, reach: float, seed: int, seconds: float) -> t
     return success, float(np.mean(trace.up_z[len(trace.up_z) // 2:]))
 
 
-def search_righting(robot: str, settings: RightingSearch, backend, out: str | Path) -> dict:
+def search_righting(robot: str, settings: RightingSearch, backend, out: str | Path,
+                    start_from: RightingGains | None = None) -> dict:
     """Run the search; writes ``{"robot", "righting": [reach, period, ...], "righted", ...}`` to ``out``
-    after every generation (atomically) and returns the last record written."""
+    after every generation (atomically) and returns the last record written.
+
+    ``start_from``: the program the search starts from; None for the robot's own (its registry entry's,
+    or the reflex's defaults where it has none)."""
     reach = settings.reach
-    low = np.array([PERIOD_BOUNDS[0]] + [-reach] * 6 * len(POSES))
-    high = np.array([PERIOD_BOUNDS[1]] + [reach] * 6 * len(POSES))
-    x0 = np.clip(RightingGains.for_robot(robot).program()[1:], low, high)
+    n_genes = len(RightingGains().program()) - 2  # the poses' numbers
+    low = np.array([PERIOD_BOUNDS[0]] + [-reach] * n_genes)
+    high = np.array([PERIOD_BOUNDS[1]] + [reach] * n_genes)
+    first = RightingGains.for_robot(robot) if start_from is None else start_from
+    x0 = np.clip(first.program()[1:], low, high)
     es = cma.CMAEvolutionStrategy(x0, settings.sigma * reach, {
         "popsize": settings.popsize, "bounds": [list(low), list(high)], "seed": settings.seed + 1, "verbose": -9})
     seeds = range(settings.seed, settings.seed + settings.starts)
@@ -100,7 +116,7 @@ def search_righting(robot: str, settings: RightingSearch, backend, out: str | Pa
     bar = progress_bar(total=settings.generations, desc=f"righting {robot}", unit="gen")
     for generation in range(settings.generations):
         population = es.ask()
-        work = [(robot, tuple(x), reach, s, settings.seconds) for x in population for s in seeds]
+        work = [(robot, tuple(x), reach, s, settings.seconds, settings.start) for x in population for s in seeds]
         scores = iter(backend.map(start_score, work))
         fitness = []
         for x in population:
@@ -110,7 +126,8 @@ def search_righting(robot: str, settings: RightingSearch, backend, out: str | Pa
             fitness.append(-value)
             if not best or value > best["fitness"]:
                 best = {"robot": robot, "righting": [reach, *map(float, x)], "fitness": value,
-                        "righted": successes, "starts": len(runs), "start_seeds": [seeds[0], seeds[-1]]}
+                        "righted": successes, "starts": len(runs), "start": settings.start,
+                        "start_seeds": [seeds[0], seeds[-1]]}
         es.tell(population, fitness)
         best.update(generations=generation + 1, evaluations=(generation + 1) * settings.popsize,
                     wall_s=round(time.time() - started, 1))

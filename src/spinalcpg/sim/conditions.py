@@ -46,7 +46,7 @@ class Conditions:
         kick_mps: lateral velocity kicks of this size every 3 s, alternating sides (m/s, [0, 10]); 0 none.
         friction: ground sliding friction ([0.05, 3]), or None for the model's.
         payload_kg: mass on the trunk (kg, [0, 500]); default 0.
-        start: ``"upright"`` or ``"random"`` (a random orientation, as dm_control's tasks start).
+        start: ``"upright"``, ``"random"`` (a random orientation, as dm_control's tasks start) or ``"back"``.
         feedback_delay_s: sensory delay of every control stage (s, [0, 1]); default 0.
         reflexes: ``"default"``, ``"all"``, ``"none"`` or names (see :mod:`spinalcpg.reflexes`).
         steering: held steering, [-1, 1], + turns right; default 0.

@@ -107,7 +107,7 @@ def run_rollout(
             ``motor`` are not used; ``motor`` still names the weight to record).
         disturbances: what the world does, each ``disturbance(body)`` with ``reset()``,
             called after every control step (e.g. :class:`~spinalcpg.sim.disturbances.LateralKicks`).
-        start: ``"upright"`` or ``"random"`` (orientation; see ``MujocoBody.reset``).
+        start: ``"upright"``, ``"random"`` or ``"back"`` (orientation; see ``MujocoBody.reset``).
         feedback_delay_s: sensory delay of every stage (s, [0, 1]; :class:`~spinalcpg.reflexes.SensoryDelay`).
         gaits: the gait repertoire a drive's ``gait`` chooses from (gait -> config;
             :class:`~spinalcpg.sim.loop.CPGStage`), or None.
