@@ -98,16 +98,17 @@ ROBOTS: dict[str, Robot] = {
             # back (a scratch search, 55 generations of 16, rolls -0.3, 0, +0.3 rad) mapped onto the program's
             # poses, refined by `spinalcpg righting --robot dm-quadruped --reach 1.67 --sigma 0.15
             # --generations 20 --popsize 12 --starts 16` (seeds 1000-1015), then, with the stand below up_z 0.8,
-            # `... --sigma 0.2 --generations 30 --popsize 12 --starts 20` (seeds 1000-1019); README, "Righting"
-            righting=(1.67, 1.153,  # reach, period_s
+            # `... --sigma 0.2 --generations 30 --popsize 12 --starts 20` (seeds 1000-1019), then `... --from
+            # <that output> --sigma 0.12 --generations 30 --popsize 12 --starts 20` (the same seeds); README, "Righting"
+            righting=(1.67, 1.256,  # reach, period_s
                       # back
-                      -0.799, 0.827, -0.133, -1.652, -1.627, -0.346, -1.532, -0.908, 1.569, 1.235, -0.895, 0.288,
+                      -0.73, 0.749, -0.062, -1.652, -1.289, -0.457, -1.616, -0.76, 1.442, 1.661, -0.79, 0.468,
                       # side
-                      -1.661, 1.627, -0.856, -1.635, -1.453, 1.194, -0.558, 0.26, 1.668, 1.519, -1.562, 0.497,
+                      -1.44, 1.383, -0.498, -1.42, -1.321, 1.597, -0.816, 0.623, 1.461, 1.552, -1.646, 0.684,
                       # rock
-                      -0.081, 1.315, 1.669, 1.158, -0.151, 0.63, 0.23, 0.509, -0.146, -0.371, -0.073, 0.909,
+                      -0.318, 1.489, 1.361, 0.593, -0.232, 0.429, 0.534, 0.336, -0.353, -0.492, -0.263, 0.842,
                       # rock_cos
-                      -1.254, -0.46, 0.957, -0.692, 0.019, 1.496, -0.335, -1.157, -0.96, 1.441, 0.653, 1.475),
+                      -1.013, 0.16, 1.475, -1.065, 0.251, 1.548, -0.007, -0.615, -0.582, 1.583, 0.839, 1.145),
         ),
         Robot(
             name="ant",
