@@ -68,10 +68,12 @@ def test_the_dm_quadruped_rolls_off_its_back_within_3_s_and_random_starts_are_ri
 
 def test_a_righting_search_writes_a_program_the_reflex_takes_and_refuses_bad_settings(tmp_path):
     out = tmp_path / "dm_righting.json"
-    settings = RightingSearch(reach=2.0, starts=1, generations=1, popsize=4, seconds=3.5)
-    best = search_righting("dm-quadruped", settings, SerialBackend(), out)
-    assert out.exists() and best["generations"] == 1 and best["evaluations"] == 4
+    settings = RightingSearch(reach=2.0, starts=1, generations=1, popsize=4, seconds=3.5, start="back")
+    best = search_righting("dm-quadruped", settings, SerialBackend(), out, start_from=RightingGains())
+    assert out.exists() and best["generations"] == 1 and best["evaluations"] == 4 and best["start"] == "back"
     gains = RightingGains.from_program(best["righting"])
     assert gains.reach == 2.0 and 0.3 <= gains.period_s <= 2.5
     with pytest.raises(ValueError, match="popsize"):
         RightingSearch(popsize=2)
+    with pytest.raises(ValueError, match="start"):
+        RightingSearch(start="side")

@@ -40,6 +40,9 @@ def test_grids_are_flat_on_the_start_pad_and_reach_their_height():
     assert np.abs(rough.heights).max() == pytest.approx(0.04)
     assert Slope(15.0).grid(0).height_at(11.0, 2.0) == pytest.approx(10.0 * np.tan(np.radians(15.0)), rel=1e-6)
     assert Slope(-15.0).grid(0).height_at(11.0, 2.0) < -2.5
+    # the hill goes on to the sides: a robot turning across it does not walk off a cliff at the grid's edge
+    hill = Slope(15.0).grid(0)
+    assert hill.height_at(30.0, 35.0) == hill.height_at(30.0, -35.0) == pytest.approx(hill.height_at(30.0, 0.0))
     assert Stairs(0.05).grid(0).height_at(1.0 + 2.5 * 0.3, 0.0) == pytest.approx(0.15)
     assert not np.array_equal(Boxes(0.06).grid(1).heights, Boxes(0.06).grid(2).heights)  # the seed lays them out
 

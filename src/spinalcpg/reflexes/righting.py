@@ -11,12 +11,12 @@ twists, a beetle rocks); so here each robot has its own, found by search
 Program: it starts when the trunk's up axis has a world-z component below
 ``on_up_z`` (fallen: on its side or back) and stops when it is above
 ``off_up_z``. Outside the program, a trunk tilted below ``stand_up_z`` (up-axis z; 0.8, about
-37 degrees, by default) first finds its feet: the legs hold the standing pose (command 0) instead of
-stepping, and the gait resumes above it (a robot dropped at a tilt onto two feet is tipped over by
-its own stepping: on the dm quadruped, with its program before the last refinement, 34 of 50 random starts
-righted with the stand, 31 without; the Ant
-16 and 12; the Go2 50 and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s
-kicks). The roll direction is fixed when it starts, by the sign of the
+37 degrees, by default) first finds its feet: the legs hold the standing pose (command 0) instead
+of stepping, and the gait resumes above it. A robot dropped at a tilt onto two feet is otherwise
+tipped over by its own stepping: with the stand, 34 of 50 random starts of the dm quadruped were
+righted (its program before the last refinement), 31 without; of the Ant 16 and 12; of the Go2 50
+and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s kicks. The roll
+direction is fixed when the program starts, by the sign of the
 IMU's roll (the lower side is the one the trunk lies on; on its back either
 side will do). While it runs, the CPG's command is replaced by a pose that
 follows the trunk's attitude, with a rocking on top (period ``period_s``)::

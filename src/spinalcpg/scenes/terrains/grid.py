@@ -45,9 +45,11 @@ class HeightGrid:
     resolution_m: float
 
     @classmethod
-    def over_area(cls, resolution_m: float) -> tuple[HeightGrid, np.ndarray, np.ndarray]:
-        """An all-zero grid over the standard area, and its x (columns) and y (rows) coordinates (m)."""
-        (x_lo, x_hi), w = GRID_X_RANGE_M, GRID_HALF_WIDTH_M
+    def over_area(cls, resolution_m: float, half_width_m: float = GRID_HALF_WIDTH_M
+                  ) -> tuple[HeightGrid, np.ndarray, np.ndarray]:
+        """An all-zero grid over the standard area (``half_width_m`` to each side, m), and its x (columns)
+        and y (rows) coordinates (m)."""
+        (x_lo, x_hi), w = GRID_X_RANGE_M, half_width_m
         xs = np.arange(x_lo, x_hi + 0.5 * resolution_m, resolution_m)
         ys = np.arange(-w, w + 0.5 * resolution_m, resolution_m)
         return cls(np.zeros((len(ys), len(xs))), float(xs[0]), float(ys[0]), resolution_m), xs, ys
