@@ -215,7 +215,7 @@ class MujocoBody:
         if start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {start!r}")
         if rng is None and (perturbation > 0.0 or start != "upright"):
-            raise ValueError("rng is required for a perturbed or random start")
+            raise ValueError("rng is required for a perturbed, random or back start")
         self._reset_pose()
         if perturbation > 0.0:
             self._perturb(rng, perturbation)
