@@ -196,8 +196,8 @@ def test_a_righting_pose_sets_front_and_rear_legs_apart_and_six_numbers_set_both
 
 
 def test_a_tilted_robot_holds_its_standing_pose_until_it_is_level_enough_to_step():
-    reflex = Righting(_walker(), RightingGains(on_up_z=0.3, stand_up_z=0.8))
     for up_z, stands in ((0.5, True), (0.79, True), (0.81, False), (1.0, False)):
+        reflex = Righting(_walker(), RightingGains(on_up_z=0.3, stand_up_z=0.8))  # a new run: walking at once
         signals = _signals(up_z=up_z)
         signals.command = np.full(12, 0.5)
         reflex(signals)
@@ -209,6 +209,26 @@ def test_a_tilted_robot_holds_its_standing_pose_until_it_is_level_enough_to_step
     assert signals.command is signals.cpg_command
     with pytest.raises(ValueError, match="stand_up_z"):
         RightingGains(on_up_z=0.3, stand_up_z=0.2)
+
+
+def test_after_a_stand_the_gait_comes_back_in_over_resume_s():
+    walker = _walker()
+    reflex = Righting(walker, RightingGains(stand_up_z=0.8, resume_s=0.05))  # 5 control steps of 0.01 s
+    tilted = _signals(up_z=0.5)
+    tilted.command = np.full(12, 0.5)
+    reflex(tilted)
+    assert np.all(tilted.command == 0.0) and reflex.resume == 0.0
+    shares = []
+    for _ in range(7):
+        level = _signals(up_z=0.95)
+        level.command = np.full(12, 0.5)
+        reflex(level)
+        shares.append(float(level.command[0]) / 0.5)
+    np.testing.assert_allclose(shares, [0.2, 0.4, 0.6, 0.8, 1.0, 1.0, 1.0])
+    fresh = Righting(walker, RightingGains())  # a run that starts level steps at once
+    level = _signals(up_z=1.0)
+    fresh(level)
+    assert level.command is level.cpg_command
 
 
 def test_the_righting_rock_has_a_quadrature_part_a_quarter_period_ahead():

@@ -15,7 +15,10 @@ Program: it starts when the trunk's up axis has a world-z component below
 of stepping, and the gait resumes above it. A robot dropped at a tilt onto two feet is otherwise
 tipped over by its own stepping: with the stand, 34 of 50 random starts of the dm quadruped were
 righted (its program before the last refinement), 31 without; of the Ant 16 and 12; of the Go2 50
-and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s kicks. The roll
+and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s kicks. After a stand
+or the program the gait's command comes back in over ``resume_s`` (0.5 s) rather than at once: a dm
+quadruped that had found its feet was tipped over by its gait's first steps (random starts 39 -> 41
+of 50 on seeds 0-49, 38 -> 38 on 2000-2049; the Go2 50/50 and the Ant 16/50 either way). The roll
 direction is fixed when the program starts, by the sign of the
 IMU's roll (the lower side is the one the trunk lies on; on its back either
 side will do). While it runs, the CPG's command is replaced by a pose that
@@ -114,6 +117,8 @@ class RightingGains:
         off_up_z: stop above this up-axis z [-, [-1, 1]], > on_up_z; default 0.8.
         stand_up_z: outside the program, below this up-axis z the legs hold the standing pose
             [-, [-1, 1]], >= on_up_z; default 0.8 (``on_up_z`` turns the stand off).
+        resume_s: after the program or a stand, the gait's command comes back in from the standing
+            pose over this long [s, [0, 5]]; default 0.5 (0: at once).
         period_s: the rocking's period [s, (0, 5]]; default 0.8.
         reach: the largest ``|command|`` the program sends [-, [1, MAX_REACH]]; default 1.
         back, side: the poses on its back and on its side (:class:`RightingPose`); defaults:
@@ -125,6 +130,7 @@ class RightingGains:
     on_up_z: float = param(0.3, "-", -1.0, 1.0, "start below this up-axis z")
     off_up_z: float = param(0.8, "-", -1.0, 1.0, "stop above this up-axis z")
     stand_up_z: float = param(0.8, "-", -1.0, 1.0, "hold the standing pose below this up-axis z")
+    resume_s: float = param(0.5, "s", 0.0, 5.0, "time the gait takes to come back after a stand or the program")
     period_s: float = param(0.8, "s", 0.0, 5.0, "period of the rocking", open_low=True)
     reach: float = param(1.0, "-", 1.0, MAX_REACH, "largest |command| sent")
     back: RightingPose = field(default_factory=lambda: RightingPose.from_values((0.5, -0.5, 0.0, 0.0, -0.5, 0.5)))
@@ -196,22 +202,27 @@ class Righting(Reflex):
     def reset(self) -> None:
         self.active = False
         self.elapsed_s = 0.0
+        self.resume = 1.0  # the gait's share of the command: 0 while standing or righting, back to 1 in resume_s
         self._lower = np.zeros(len(LEG_SIDE), dtype=bool)
         self._field = self._rear + 1  # per leg, its field's offset from the slot's first (upper side until it starts)
 
     def __call__(self, signals) -> None:
         g, s = self.gains, signals.state
+        if self.active and s.up_z > g.off_up_z:
+            self.active = False
         if not self.active:
             if s.up_z >= g.on_up_z:
                 if s.up_z < g.stand_up_z:  # tilted: find the feet before stepping
+                    self.resume = 0.0
                     signals.command = np.zeros(self.walker.n_commands)
+                elif self.resume < 1.0:  # the gait comes back in from the standing pose
+                    self.resume = min(1.0, self.resume + self.walker.dt / g.resume_s) if g.resume_s > 0.0 else 1.0
+                    signals.command = signals.command * self.resume
                 return
             self.active, self.elapsed_s = True, 0.0
             self._lower = LEG_SIDE == (-1.0 if s.roll >= 0.0 else 1.0)  # roll + : right side (side -1) down
             self._field = self._rear + np.where(self._lower, 0, 1)
-        elif s.up_z > g.off_up_z:
-            self.active = False
-            return
+        self.resume = 0.0
         w = min(max((s.up_z + 1.0) / (g.on_up_z + 1.0), 0.0), 1.0)
         pose = self._back + w * (self._side - self._back)
         angle = 2.0 * math.pi * self.elapsed_s / g.period_s
