@@ -194,7 +194,7 @@ class Righting(Reflex):
         slots = [walker.abd_slot, walker.swing_slot, walker.length_slot]
         # (command indices, the slot's first pose field) per slot the body has: abd 0, swing 2, length 4
         self._slots = [(walker.slot(slot), 2 * k) for k, slot in enumerate(slots) if slot is not None]
-        self._rear = np.where(LEG_FORE_AFT < 0.0, _LEGACY_POSE_SIZE, 0)  # the rear legs' fields follow the front's
+        self._rear = np.where(LEG_FORE_AFT < 0.0, _POSE_SIZE // 2, 0)  # the rear legs' fields: the pose's second half
         self._back, self._side, self._rock, self._rock_cos = (
             np.array(getattr(self.gains, name).values()) for name in POSES)
         self.reset()
