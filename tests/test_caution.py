@@ -79,6 +79,18 @@ def test_a_turn_raises_the_thresholds():
     assert _run(turning, 1.1, 1.0, roll_rate=4.0)[-1] == CAREFUL_GAIT
 
 
+def test_a_descent_slows_the_stride_and_a_climb_or_level_ground_does_not():
+    gains = CautionGains(calm_s=0.0, settle_s=0.0)
+    def last_drive(pitch: float, cadence: float = gains.descent_cadence) -> Drive:
+        caution = TerrainCaution("trot", DT, Drive(freq_scale=1.2), CautionGains(calm_s=0.0, settle_s=0.0,
+                                                                                descent_cadence=cadence))
+        return [caution(_state(i * DT, pitch=pitch)) for i in range(100)][-1]
+    assert last_drive(0.2).freq_scale == pytest.approx(1.2 * 0.85)  # nose down (+): a descent
+    assert last_drive(-0.2).freq_scale == 1.2 and last_drive(0.0).freq_scale == 1.2
+    assert last_drive(0.1).freq_scale == 1.2  # below descent_pitch_rad (0.12)
+    assert last_drive(0.2, cadence=1.0).freq_scale == 1.2  # the brake off
+
+
 def test_the_wrapped_controller_is_reset_and_called():
     class Counting:
         resets = calls = 0

@@ -30,6 +30,15 @@ The CPG morphs between the two as between any gaits
 (:func:`spinalcpg.sim.conditions.run_walk` adds them, gated by the gait:
 :class:`~spinalcpg.reflexes.base.GaitGated`).
 
+**Descent brake.** On a descent the stride is slowed: while the low-passed pitch (same
+``tau_s``) is nose down by more than ``descent_pitch_rad`` (0.12 rad, 6.9 deg) the drive's
+frequency is multiplied by ``descent_cadence`` (0.85), in either gait. Measured on the Go2's 15 deg
+descent (seeds 0-39, 20 s): 38 of 40 runs without a fall before, 40 with it (the careful trot went down
+at 1.8 m/s and tumbled), at 1.11 and 1.28 m/s on seeds 0-19 and 20-39 (1.12 and 1.40 before); a stride
+longer by 10 % instead did as well (40 of 40, 1.39 and 1.56 m/s). No other condition of the robustness
+table moves the trigger (seeds 0-9: the same survivals and speeds on flat ground, boxes, rough ground,
+kicks, friction, the climb and the payload).
+
 Measured on the Go2 (seeds 0-7, 20 s): on flat ground the default trot (2.56 m/s) and the
 careful one both rock the trunk at 0.67 rad/s RMS, tilt under 1.5 deg; on boxes,
 rough ground, slopes of 15 deg and friction 0.3 or 1.5 the fast trot passes 3.5 rad/s
@@ -80,6 +89,9 @@ class CautionGains:
         settle_s: time after a reset before the cue calls for care [s, [0, 10]]; default 0.3.
         steering_relief: thresholds x (1 + steering_relief |steering|) while the drive turns [-, [0, 10]];
             default 1.5.
+        descent_pitch_rad: low-passed nose-down pitch above which the descent brake acts [rad, (0, 1.5]];
+            default 0.12.
+        descent_cadence: the drive's frequency factor on a descent [-, (0, 1]]; default 0.85 (1: no brake).
     """
 
     shake_rps: float = param(1.5, "rad/s", 0.0, 20.0, "RMS trunk rate that calls for care", open_low=True)
@@ -90,6 +102,8 @@ class CautionGains:
     backoff: float = param(4.0, "-", 1.0, 100.0, "factor on the calm time after each return to care")
     settle_s: float = param(0.3, "s", 0.0, 10.0, "time after a reset before the cue calls for care")
     steering_relief: float = param(1.5, "-", 0.0, 10.0, "thresholds raised per unit |steering|")
+    descent_pitch_rad: float = param(0.12, "rad", 0.0, 1.5, "nose-down pitch of a descent", open_low=True)
+    descent_cadence: float = param(0.85, "-", 0.0, 1.0, "frequency factor on a descent", open_low=True)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -110,6 +124,7 @@ class TerrainCaution:
         careful: whether the careful gait is named now (True after a reset).
         shake: the low-passed RMS trunk rate (rad/s).
         tilt: the low-passed trunk tilt (rad).
+        pitch: the low-passed pitch (rad, + nose down); above ``descent_pitch_rad`` the descent brake acts.
         calm_needed_s: the calm time the next try of the fast gait waits for (s).
     """
 
@@ -124,7 +139,7 @@ class TerrainCaution:
         self.reset()
 
     def reset(self) -> None:
-        self.careful, self.shake, self.tilt = True, 0.0, 0.0
+        self.careful, self.shake, self.tilt, self.pitch = True, 0.0, 0.0, 0.0
         self._rate_sq, self._calm_for, self.calm_needed_s = 0.0, 0.0, self.gains.calm_s
         reset_descending(self.descending)
 
@@ -134,6 +149,7 @@ class TerrainCaution:
         roll_rate, pitch_rate, _ = state.angular_velocity.tolist()
         self._rate_sq += (roll_rate * roll_rate + pitch_rate * pitch_rate - self._rate_sq) * k
         self.tilt += (math.hypot(state.roll, state.pitch) - self.tilt) * k
+        self.pitch += (state.pitch - self.pitch) * k
         self.shake = math.sqrt(self._rate_sq)
         relief = 1.0 + g.steering_relief * min(abs(drive.steering), 1.0)
         shake, tilt = self.shake / relief, self.tilt / relief
@@ -147,4 +163,6 @@ class TerrainCaution:
         else:
             self._calm_for = 0.0
         gait = CAREFUL_GAIT if self.careful else (drive.gait or self.home_gait)
+        if self.pitch > g.descent_pitch_rad:  # a descent: a slower stride
+            return dataclasses.replace(drive, gait=gait, freq_scale=drive.freq_scale * g.descent_cadence)
         return drive if gait == drive.gait else dataclasses.replace(drive, gait=gait)
