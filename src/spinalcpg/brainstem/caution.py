@@ -34,7 +34,7 @@ The CPG morphs between the two as between any gaits
 ``tau_s``) is nose down by more than ``descent_pitch_rad`` (0.12 rad, 6.9 deg) the drive's
 frequency is multiplied by ``descent_cadence`` (0.85), in either gait. Measured on the Go2's 15 deg
 descent (seeds 0-39, 20 s): 38 of 40 runs without a fall before, 40 with it (the careful trot went down
-at 1.8 m/s and tumbled), at 1.11 and 1.28 m/s on seeds 0-19 and 20-39 (1.12 and 1.40 before); a stride
+at 1.8 m/s and tumbled), at 1.11 and 1.28 m/s on seeds 0-19 and 20-39 (1.26 and 1.40 before); a stride
 longer by 10 % instead did as well (40 of 40, 1.39 and 1.56 m/s). No other condition of the robustness
 table moves the trigger (seeds 0-9: the same survivals and speeds on flat ground, boxes, rough ground,
 kicks, friction, the climb and the payload).
