@@ -231,6 +231,19 @@ def test_after_a_stand_the_gait_comes_back_in_over_resume_s():
     assert level.command is level.cpg_command
 
 
+def test_a_stand_that_does_not_level_the_trunk_ends_in_the_program():
+    walker = _walker()
+    reflex = Righting(walker, RightingGains(stand_up_z=0.8, stand_max_s=0.05, reach=2.0))
+    limits = []
+    for _ in range(8):
+        resting = _signals(up_z=0.64, roll=1.0)  # resting on its side in the standing pose
+        reflex(resting)
+        limits.append(resting.command_limit)
+    assert limits[:5] == [1.0] * 5 and reflex.active and limits[-1] == 2.0  # the program after 0.05 s
+    with pytest.raises(ValueError, match="stand_max_s"):
+        RightingGains(stand_max_s=0.0)
+
+
 def test_the_righting_rock_has_a_quadrature_part_a_quarter_period_ahead():
     period = 0.8
     gains = RightingGains(period_s=period, back=RightingPose(), side=RightingPose(),

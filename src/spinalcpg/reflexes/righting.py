@@ -119,6 +119,8 @@ class RightingGains:
             [-, [-1, 1]], >= on_up_z; default 0.8 (``on_up_z`` turns the stand off).
         resume_s: after the program or a stand, the gait's command comes back in from the standing
             pose over this long [s, [0, 5]]; default 0.5 (0: at once).
+        stand_max_s: a stand that has not levelled the trunk after this long starts the program [s, (0, 60]];
+            default 1 (the Go2 can rest on its side at up-axis z 0.64 in the standing pose).
         period_s: the rocking's period [s, (0, 5]]; default 0.8.
         reach: the largest ``|command|`` the program sends [-, [1, MAX_REACH]]; default 1.
         back, side: the poses on its back and on its side (:class:`RightingPose`); defaults:
@@ -131,6 +133,7 @@ class RightingGains:
     off_up_z: float = param(0.8, "-", -1.0, 1.0, "stop above this up-axis z")
     stand_up_z: float = param(0.8, "-", -1.0, 1.0, "hold the standing pose below this up-axis z")
     resume_s: float = param(0.5, "s", 0.0, 5.0, "time the gait takes to come back after a stand or the program")
+    stand_max_s: float = param(1.0, "s", 0.0, 60.0, "longest stand before the program starts", open_low=True)
     period_s: float = param(0.8, "s", 0.0, 5.0, "period of the rocking", open_low=True)
     reach: float = param(1.0, "-", 1.0, MAX_REACH, "largest |command| sent")
     back: RightingPose = field(default_factory=lambda: RightingPose.from_values((0.5, -0.5, 0.0, 0.0, -0.5, 0.5)))
@@ -203,6 +206,7 @@ class Righting(Reflex):
         self.active = False
         self.elapsed_s = 0.0
         self.resume = 1.0  # the gait's share of the command: 0 while standing or righting, back to 1 in resume_s
+        self.stand_s = 0.0  # how long the trunk has stood tilted (a stand that does not level it ends in the program)
         self._lower = np.zeros(len(LEG_SIDE), dtype=bool)
         self._field = self._rear + 1  # per leg, its field's offset from the slot's first (upper side until it starts)
 
@@ -211,15 +215,19 @@ class Righting(Reflex):
         if self.active and s.up_z > g.off_up_z:
             self.active = False
         if not self.active:
-            if s.up_z >= g.on_up_z:
+            stuck = self.stand_s > g.stand_max_s
+            if s.up_z >= g.on_up_z and not stuck:
                 if s.up_z < g.stand_up_z:  # tilted: find the feet before stepping
                     self.resume = 0.0
+                    self.stand_s += self.walker.dt
                     signals.command = np.zeros(self.walker.n_commands)
-                elif self.resume < 1.0:  # the gait comes back in from the standing pose
+                    return
+                self.stand_s = 0.0
+                if self.resume < 1.0:  # the gait comes back in from the standing pose
                     self.resume = min(1.0, self.resume + self.walker.dt / g.resume_s) if g.resume_s > 0.0 else 1.0
                     signals.command = signals.command * self.resume
                 return
-            self.active, self.elapsed_s = True, 0.0
+            self.active, self.elapsed_s, self.stand_s = True, 0.0, 0.0
             self._lower = LEG_SIDE == (-1.0 if s.roll >= 0.0 else 1.0)  # roll + : right side (side -1) down
             self._field = self._rear + np.where(self._lower, 0, 1)
         self.resume = 0.0
