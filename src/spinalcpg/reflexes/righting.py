@@ -18,7 +18,9 @@ righted (its program before the last refinement), 31 without; of the Ant 16 and 
 and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s kicks. After a stand
 or the program the gait's command comes back in over ``resume_s`` (0.5 s) rather than at once: a dm
 quadruped that had found its feet was tipped over by its gait's first steps (random starts 39 -> 41
-of 50 on seeds 0-49, 38 -> 38 on 2000-2049; the Go2 50/50 and the Ant 16/50 either way). The roll
+of 50 on seeds 0-49, 38 -> 38 on 2000-2049; the Go2 50/50 and the Ant 16/50 either way). A stand that
+has not levelled the trunk within ``stand_max_s`` (1 s) starts the program: the Go2 can rest on its side
+in the standing pose (up-axis z 0.64; its random starts on seeds 2000-2049 47 -> 49 of 50). The roll
 direction is fixed when the program starts, by the sign of the
 IMU's roll (the lower side is the one the trunk lies on; on its back either
 side will do). While it runs, the CPG's command is replaced by a pose that
