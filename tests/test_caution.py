@@ -174,6 +174,8 @@ def test_the_go2_walks_careful_on_rough_ground_and_fast_on_flat_ground():
         assert result.falls == 0
     flat, rough = runs["flat"].trace, runs["rough:0.04"].trace
     assert flat.gait_sequence() == [CAREFUL_GAIT, "trot"]  # the drive's named gait
+    (t_careful, careful), (t_fast, fast) = flat.gait_changes()  # where each began: the calm time after settling
+    assert (careful, fast) == (CAREFUL_GAIT, "trot") and t_careful < 0.05 and 2.0 < t_fast < 5.0
     assert rough.gait[-1] == CAREFUL_GAIT and "trot" not in rough.gait[100:]
     off = Conditions(caution=False)
     body, cpg, _ = walker_for("go2", off, 1)

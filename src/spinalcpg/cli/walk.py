@@ -137,7 +137,7 @@ def run(args) -> int:
              f"  conditions: {conditions.label}")
     print_summary(title, results)
     if careful is not None:
-        changes = ", ".join(f"{g} from {t:.1f} s" for t, g in _gait_changes(results[0].trace))
+        changes = ", ".join(f"{g} from {t:.1f} s" for t, g in results[0].trace.gait_changes())
         print(f"  {'terrain caution, seed ' + str(args.seed):<30}{changes}")
     tracked = None
     if commanded:
@@ -167,12 +167,6 @@ def run(args) -> int:
             doc["runs"] = [result_json(r) for r in results]
         write_json(args.json, doc)
     return 0
-
-
-def _gait_changes(trace) -> list[tuple[float, str]]:
-    """``(time s, gait)`` where the drive first named each stretch's gait."""
-    gaits = trace.gait.tolist()
-    return [(float(trace.time_s[k]), g) for k, g in enumerate(gaits) if g is not None and (k == 0 or g != gaits[k - 1])]
 
 
 def _gait_schedule(args) -> list[tuple[float, str]]:

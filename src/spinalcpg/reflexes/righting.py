@@ -209,7 +209,6 @@ class Righting(Reflex):
         self.elapsed_s = 0.0
         self.resume = 1.0  # the gait's share of the command: 0 while standing or righting, back to 1 in resume_s
         self.stand_s = 0.0  # how long the trunk has stood tilted (a stand that does not level it ends in the program)
-        self._lower = np.zeros(len(LEG_SIDE), dtype=bool)
         self._field = self._rear + 1  # per leg, its field's offset from the slot's first (upper side until it starts)
 
     def __call__(self, signals) -> None:
@@ -230,8 +229,8 @@ class Righting(Reflex):
                     signals.command = signals.command * self.resume
                 return
             self.active, self.elapsed_s, self.stand_s = True, 0.0, 0.0
-            self._lower = LEG_SIDE == (-1.0 if s.roll >= 0.0 else 1.0)  # roll + : right side (side -1) down
-            self._field = self._rear + np.where(self._lower, 0, 1)
+            lower = LEG_SIDE == (-1.0 if s.roll >= 0.0 else 1.0)  # roll + : right side (side -1) down
+            self._field = self._rear + np.where(lower, 0, 1)
         self.resume = 0.0
         w = min(max((s.up_z + 1.0) / (g.on_up_z + 1.0), 0.0), 1.0)
         pose = self._back + w * (self._side - self._back)

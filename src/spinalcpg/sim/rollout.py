@@ -61,10 +61,18 @@ class Trace:
     cpg_weight: np.ndarray
     gait: np.ndarray
 
+    def gait_changes(self) -> list[tuple[float, str]]:
+        """``(time s, gait)`` where the drive first named each stretch's gait (steps that name none are
+        skipped; empty if it named none)."""
+        changes: list[tuple[float, str]] = []
+        for t, g in zip(self.time_s.tolist(), self.gait.tolist(), strict=True):
+            if g is not None and (not changes or g != changes[-1][1]):
+                changes.append((t, g))
+        return changes
+
     def gait_sequence(self) -> list[str]:
         """The gaits the drive named, in order, each once per stretch (empty if it named none)."""
-        named = [g for g in self.gait if g is not None]
-        return [g for k, g in enumerate(named) if k == 0 or g != named[k - 1]]
+        return [g for _, g in self.gait_changes()]
 
 
 def run_rollout(
