@@ -38,11 +38,10 @@ from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.cpg.oscillators import (
     offset_phasors,
     phasors_from_phases,
-    real_step_matrix,
     step_matrix,
 )
 from spinalcpg.cpg.patterns import command_map, shifted_terms, waveform_map
-from spinalcpg.cpg.waveforms import PreparedCommands, WaveformTable, check_dtype, commands
+from spinalcpg.cpg.waveforms import PreparedCommands, check_dtype, commands, make_table
 
 AROUSAL_RANGE = (0.0, 1.0)
 FREQ_SCALE_RANGE = (0.0, 3.0)
@@ -112,7 +111,7 @@ class BatchedSpinalCPG:
         if self.n_actuators == N_LEGS * len(TENDON_CHANNELS):
             self._maps[True] = command_map(config, len(TENDON_CHANNELS), True)
         rectified = sorted({t for cmap in self._maps.values() for t in cmap.rectified})
-        self._table = WaveformTable(self._waves, self.n_robots, self.dtype, rectified)
+        self._table = make_table(self._waves, self.n_robots, self.dtype, rectified)
         if phasors is not None:
             self._table.set_phasors(phasors)
         self._step_key = self._command_key = None
@@ -291,19 +290,12 @@ class BatchedSpinalCPG:
         turn = TWO_PI * c.frequency * dt * freq_scale
         per_robot = turn.__class__ is not float
         key = (1.0 if per_robot else turn, c.coupling_strength * dt)
-        if key != self._step_key:
-            # the oscillator step and the waveform read-out in one (Q x 4, 8) matrix
-            rotation = 1.0 if per_robot else cmath.exp(1j * turn)
-            matrix = real_step_matrix(step_matrix(rotation, self._unshift, key[1]))
-            self._step_readout = self._table.step_readout(matrix)
-            self._step_key = key
         table = self._table
-        state = table.state
-        if per_robot:
-            z = (state[:N_LEGS] + 1j * state[N_LEGS:]) * np.exp(1j * turn)
-            state = np.concatenate((z.real, z.imag)).astype(table.dtype, copy=False)
-        np.dot(self._step_readout, state, out=table.readout)
-        table.fill()
+        if key != self._step_key:
+            rotation = 1.0 if per_robot else cmath.exp(1j * turn)
+            self._operator = table.operator(step_matrix(rotation, self._unshift, key[1]))
+            self._step_key = key
+        table.advance(self._operator, turn if per_robot else None)
         self.steps += 1
         amplitude = c.amplitude(self.steps) * (0.7 + 0.6 * arousal) * amp_scale
         if c.steering_amp_relief:

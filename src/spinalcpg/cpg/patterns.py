@@ -211,9 +211,10 @@ class WaveformMap:
             ``(0, 2)`` (none: the waves are not linear in the state).
         weights: warped only, ``(T, 2 K + 1)``: each wave's :func:`power_weights` (K =
             :data:`WARP_HARMONICS`); None unwarped.
+        series: ``(T, 2 H + 1)``: each ``S_t`` as its Fourier series ``[a_0, a_1, b_1, .., a_H, b_H]``
+            in the phase (``a_0 + sum_h a_h cos(h phase) + b_h sin(h phase)``; H =
+            :data:`WARP_HARMONICS` warped, 1 unwarped: ``[0, sin lead, cos lead]``, exact).
         bounds: ``(T,)`` upper bounds of ``|S_t|`` (1 unwarped; :func:`series_bound`).
-        readout: ``((2 + R) x 4, 8)``: from ``[cos(phase) x 4, sin(phase) x 4]`` to the
-            state and the ``R`` rows (un-normalised when applied to an un-normalised state).
     """
 
     def __init__(self, c: SpinalCPGConfig, terms: int) -> None:
@@ -221,17 +222,16 @@ class WaveformMap:
         self.leads = np.array([0.0, c.knee_offset, c.ankle_offset][:terms])
         self.duty_factor = c.duty_factor
         self.warped = c.duty_factor != 0.5
-        eye = np.eye(N_LEGS)
         if self.warped:
-            series = np.array([warp_series(c.duty_factor, float(lead)) for lead in self.leads])
+            self.series = np.array([warp_series(c.duty_factor, float(lead)) for lead in self.leads])
             self.rows = np.zeros((0, 2))
-            self.weights = np.array([power_weights(row) for row in series])
-            self.bounds = np.array([series_bound(row) for row in series])
+            self.weights = np.array([power_weights(row) for row in self.series])
+            self.bounds = np.array([series_bound(row) for row in self.series])
         else:
             self.rows = np.array([(np.sin(lead), np.cos(lead)) for lead in self.leads])
+            self.series = np.column_stack((np.zeros(terms), self.rows))
             self.weights = None
             self.bounds = np.ones(terms)
-        self.readout = np.block([[a * eye, b * eye] for a, b in [(1.0, 0.0), (0.0, 1.0), *self.rows]])
 
 
 class CommandMap:
