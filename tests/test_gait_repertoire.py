@@ -16,8 +16,10 @@ from spinalcpg.presets import build, default_config, gait_repertoire, shipped_pr
 from spinalcpg.sim.conditions import Conditions, run_walk  # noqa: E402
 from spinalcpg.sim.footfalls import footfall_lags, lag_error, period_from_phases  # noqa: E402
 
-#: The issue's bound on a gait's footfall lags (cycles).
-MAX_LAG_ERROR = 0.1
+#: Largest footfall-lag error of one 6 s run (cycles). The issue's 0.1 is benchmarks/bench_gaits.py's, on the
+#: lags averaged over seeds 0-9 x 20 s; one short run's lags scatter more (the Ant's gallop: 0.09-0.31 over
+#: seeds 0-3 in 6 s), so a short run asks for the gait's own order, nearer than any other named gait's.
+MAX_SHORT_RUN_LAG_ERROR = 0.15
 #: Forward speed a 6 s run must average, its start included (m/s; the issue's 0.5 m/s over 20 s is
 #: benchmarks/bench_gaits.py's).
 MIN_SHORT_RUN_SPEED_MPS = 0.3
@@ -31,7 +33,9 @@ def test_every_shipped_gait_walks_in_its_own_footfall_order(robot, gait):
     trace = result.trace
     lags = footfall_lags(trace.time_s, trace.foot_contacts, period_from_phases(trace.time_s, trace.phases))
     assert result.falls == 0 and result.mean_forward_speed_mps > MIN_SHORT_RUN_SPEED_MPS
-    assert lag_error(lags, GAITS[gait]) <= MAX_LAG_ERROR, f"{robot} {gait}: footfall lags {np.round(lags, 2)}"
+    errors = {name: lag_error(lags, offsets) for name, offsets in GAITS.items()}
+    assert errors[gait] <= MAX_SHORT_RUN_LAG_ERROR, f"{robot} {gait}: footfall lags {np.round(lags, 2)}"
+    assert min(errors, key=errors.get) == gait, f"{robot} {gait}: nearest gait {min(errors, key=errors.get)}"
 
 
 def test_the_go2_repertoire_shares_the_trots_body_and_the_speed_picks_the_gait():

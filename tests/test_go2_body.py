@@ -175,3 +175,27 @@ def test_the_reflexes_know_the_go2_hips_and_the_sway_reflex_keeps_it_up_under_ki
     for reflexes in ("posture", "posture,sway"):  # two 1.5 m/s kicks, at 3 s (to the left) and 6 s
         falls[reflexes] = run_walk(body, cpg, Conditions(kick_mps=1.5, reflexes=reflexes), 7.0, 0).falls
     assert falls == {"posture": 1, "posture,sway": 0}
+
+
+def test_actuator_work_is_the_sum_over_every_physics_step_across_power_blocks(go2_model):
+    """energy_j = sum of |force x velocity| x timestep over every physics step, whether the steps' powers
+    are still in the open block or already summed (the body sums a block of POWER_BLOCK_STEPS at once)."""
+    from spinalcpg.bodies.base import POWER_BLOCK_STEPS
+
+    body, cpg = make_walker("go2", "trot", model=go2_model)
+    body.reset()
+    m, d = body.model, body.data
+    expected = 0.0
+    for step in range(POWER_BLOCK_STEPS + 3):  # one full block and an open one
+        command = cpg.compute(body.control_dt)
+        twin = mujoco.MjData(m)  # the same physics step by step, summed here
+        mujoco.mj_copyData(twin, m, d)
+        twin.ctrl[:] = body._mix @ np.clip(command, -1.0, 1.0) + body._bias
+        for _ in range(body.n_substeps):
+            mujoco.mj_step(m, twin)
+            expected += float(np.abs(twin.actuator_force * twin.actuator_velocity).sum()) * m.opt.timestep
+        body.step(command)
+        np.testing.assert_array_equal(d.qpos, twin.qpos)
+        assert body.energy_j == pytest.approx(expected, rel=1e-12), step
+    body.reset()
+    assert body.energy_j == 0.0

@@ -32,6 +32,8 @@ RAISE_STEP_M: float = 0.01
 MAX_RAISE_STEPS: int = 100
 #: The largest command limit :meth:`MujocoBody.step` takes (every joint's range lies within it).
 MAX_COMMAND_LIMIT: float = 10.0
+#: Control steps whose actuator power :meth:`MujocoBody.step` keeps before summing it into the work done.
+POWER_BLOCK_STEPS: int = 16
 
 
 @dataclass
@@ -156,23 +158,34 @@ class MujocoBody:
         self._foot_sensors = _foot_sensor_slice(m)
         self.ground_height = flat_ground  # a scene's terrain replaces it (set_ground)
         self.mass = float(m.body_subtreemass[self._trunk_id])
-        self._power = np.empty((self.n_substeps, m.nu))  # |force x velocity| per substep
+        # force x velocity of each actuator in each physics step of the last control steps (a block of
+        # POWER_BLOCK_STEPS of them), summed as |.| into _work when the block is full: the sum costs
+        # two numpy calls, which one control step would otherwise pay
+        self._power = np.empty((POWER_BLOCK_STEPS, self.n_substeps, m.nu))
         self._bind_views()
-        self._work = np.zeros((self.n_substeps, m.nu))  # sum of the above since reset
+        self._work = np.zeros(m.nu)  # sum of |force x velocity| over the full blocks since reset
+        self._filled = 0  # control steps of the block written
+        # the clip's bounds for the gait's commands, as arrays (a float operand costs more)
+        self._high = np.ones(self.n_commands)
+        self._low = -self._high
+        self._clipped = np.empty(self.n_commands)
+        self._no_force = np.zeros(len(LEGS))
         self.reset()
         self.standing_height = self.state().height
 
     #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
-    _VIEWS = ("_root_qpos", "_root_qvel", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows")
+    _VIEWS = ("_root_qpos", "_root_qvel", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows",
+              "_foot_readings")
 
     def _bind_views(self) -> None:
         """Views into MjData stay valid across mj_step; made once, they cost nothing per step."""
-        self._power_rows = list(self._power)
+        self._power_rows = [list(block) for block in self._power]  # per control step of a block, its rows
         d = self.data
         self._root_qpos, self._root_qvel = d.qpos[:7], d.qvel[:6]  # the trunk's free joint
         self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = d.ctrl
         self._force, self._velocity = d.actuator_force, d.actuator_velocity
+        self._foot_readings = d.sensordata[self._foot_sensors]
 
     def __getstate__(self) -> dict:
         return {k: v for k, v in self.__dict__.items() if k not in self._VIEWS}
@@ -222,6 +235,7 @@ class MujocoBody:
         if start != "upright":
             self._drop_turned(rng, start)
         self._work[:] = 0.0
+        self._filled = 0
         mujoco.mj_forward(self.model, self.data)
         self._ctrl_from_command(np.zeros(self.n_commands))
         return self.state()
@@ -243,25 +257,34 @@ class MujocoBody:
         command = np.asarray(command, dtype=float)
         if command.shape != (self.n_commands,):
             raise ValueError(f"command must have shape ({self.n_commands},), got {command.shape}")
-        # a NaN or an infinity makes the sum non-finite (the cheap test; huge finite values may too)
-        if not math.isfinite(command.sum()) and not np.isfinite(command).all():
+        # a NaN or an infinity makes the sum non-finite (the cheap test, in Python floats; huge finite
+        # values may too)
+        if not math.isfinite(sum(command.tolist())) and not np.isfinite(command).all():
             raise ValueError(f"command must be finite, got {command}")
-        if limit != 1.0 and not 1.0 <= limit <= MAX_COMMAND_LIMIT:
+        if limit == 1.0:  # np.minimum/np.maximum: same result as np.clip, at half its call overhead
+            clipped = np.maximum(command, self._low, out=self._clipped)
+            np.minimum(clipped, self._high, out=clipped)
+        elif 1.0 <= limit <= MAX_COMMAND_LIMIT:
+            clipped = np.minimum(np.maximum(command, -limit), limit)
+        else:
             raise ValueError(f"limit must be a number in [1, {MAX_COMMAND_LIMIT:g}], got {limit!r}")
-        # np.minimum/np.maximum: same result as np.clip, at half its call overhead
-        self._ctrl_from_command(np.minimum(np.maximum(command, -limit), limit))
+        self._ctrl_from_command(clipped)
         m, d = self.model, self.data
         force, velocity = self._force, self._velocity
-        for row in self._power_rows:
+        for row in self._power_rows[self._filled]:
             mujoco.mj_step(m, d)
             np.multiply(force, velocity, out=row)
-        self._work += np.abs(self._power, out=self._power)
+        self._filled += 1
+        if self._filled == POWER_BLOCK_STEPS:
+            self._work += np.abs(self._power).sum(axis=(0, 1))
+            self._filled = 0
 
     @property
     def energy_j(self) -> float:
         """Actuator work since reset (J): sum of ``|force x velocity| x timestep`` over
         actuators and physics steps."""
-        return float(self._work.sum()) * self.model.opt.timestep
+        open_block = np.abs(self._power[: self._filled]).sum()
+        return float(self._work.sum() + open_block) * self.model.opt.timestep
 
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions.
@@ -272,26 +295,28 @@ class MujocoBody:
         as a gyroscope measures it). Foot forces come from the contacts of the last physics
         step (MuJoCo finds contacts before it integrates: they are one physics step old).
         """
-        x, y, z, w, qx, qy, qz = self._root_qpos.tolist()
-        vx, vy, vz, wx, wy, wz = self._root_qvel.tolist()
+        root_qpos = self._root_qpos.copy()  # copies: the state outlives this step
+        root_qvel = self._root_qvel.copy()
+        x, y, z, w, qx, qy, qz = root_qpos.tolist()
+        _, _, _, wx, wy, wz = root_qvel.tolist()
         yaw, up_z, roll, pitch = attitude_from_wxyz(w, qx, qy, qz)
         forces = self.foot_forces()
         return BodyState(
             self.data.time,
-            np.array((x, y, z)),
+            root_qpos[:3],
             yaw,
             up_z,
             z - self.ground_height(x, y),
-            np.array((vx, vy, vz)),
+            root_qvel[:3],
             # world z of the trunk-frame rate: the third row of the trunk's rotation matrix
             2.0 * (qx * qz - w * qy) * wx + 2.0 * (qy * qz + w * qx) * wy + up_z * wz,
-            self._qpos[self._qpos_index].copy(),  # copies: the state outlives this step
+            self._qpos[self._qpos_index].copy(),
             self._qvel[self._qvel_index].copy(),
-            forces > 0.0,
+            np.greater(forces, self._no_force),
             forces,
             roll,
             pitch,
-            np.array((wx, wy, wz)),
+            root_qvel[3:],
         )
 
     def foot_contacts(self) -> np.ndarray:
@@ -302,8 +327,7 @@ class MujocoBody:
         """Per leg (FL, FR, RL, RR): the ground's vertical reaction force on the foot (N, >= 0), the
         net over its contacts (a force plate's reading; on flat ground the normal force); a touching
         foot reads > 0 even at zero force. From the foot sensors (:func:`add_foot_sensors`)."""
-        found_1, _, _, z_1, found_2, _, _, z_2, found_3, _, _, z_3, found_4, _, _, z_4 = (
-            self.data.sensordata[self._foot_sensors].tolist())
+        found_1, _, _, z_1, found_2, _, _, z_2, found_3, _, _, z_3, found_4, _, _, z_4 = self._foot_readings.tolist()
         return np.array((max(-z_1, 1e-9) if found_1 else 0.0, max(-z_2, 1e-9) if found_2 else 0.0,
                          max(-z_3, 1e-9) if found_3 else 0.0, max(-z_4, 1e-9) if found_4 else 0.0))
 

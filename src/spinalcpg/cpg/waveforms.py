@@ -286,7 +286,8 @@ class WaveformTable:
             self._times_sin = (powers[:k], powers[k + 1:])
             self._flat_powers, self._flat_waves = powers.reshape(2 * k + 1, -1), self._waves.reshape(terms, -1)
         # python floats: they keep a float32 table in float32 (numpy scalars would promote it)
-        self._rows = [(t, (float(a), float(b))) for t, (a, b) in zip(self._waves[: len(wmap.rows)], wmap.rows, strict=True)]
+        linear = self._waves[: len(wmap.rows)]
+        self._rows = [(t, (float(a), float(b))) for t, (a, b) in zip(linear, wmap.rows, strict=True)]
 
     def __reduce__(self):
         """Copies and pickles rebuild the views into :attr:`values`; only the values travel."""
