@@ -32,6 +32,8 @@ RAISE_STEP_M: float = 0.01
 MAX_RAISE_STEPS: int = 100
 #: The largest command limit :meth:`MujocoBody.step` takes (every joint's range lies within it).
 MAX_COMMAND_LIMIT: float = 10.0
+#: The force a touching foot reads at least (N): a contact is a force > 0 even when it pushes nothing.
+_LEAST_TOUCH_N: float = 1e-9
 #: Control steps whose actuator power :meth:`MujocoBody.step` keeps before summing it into the work done.
 POWER_BLOCK_STEPS: int = 16
 
@@ -169,7 +171,6 @@ class MujocoBody:
         self._high = np.ones(self.n_commands)
         self._low = -self._high
         self._clipped = np.empty(self.n_commands)
-        self._no_force = np.zeros(len(LEGS))
         self.reset()
         self.standing_height = self.state().height
 
@@ -300,7 +301,7 @@ class MujocoBody:
         x, y, z, w, qx, qy, qz = root_qpos.tolist()
         _, _, _, wx, wy, wz = root_qvel.tolist()
         yaw, up_z, roll, pitch = attitude_from_wxyz(w, qx, qy, qz)
-        forces = self.foot_forces()
+        forces, contacts = self._feet()
         return BodyState(
             self.data.time,
             root_qpos[:3],
@@ -312,7 +313,7 @@ class MujocoBody:
             2.0 * (qx * qz - w * qy) * wx + 2.0 * (qy * qz + w * qx) * wy + up_z * wz,
             self._qpos[self._qpos_index].copy(),
             self._qvel[self._qvel_index].copy(),
-            np.greater(forces, self._no_force),
+            contacts,
             forces,
             roll,
             pitch,
@@ -327,9 +328,16 @@ class MujocoBody:
         """Per leg (FL, FR, RL, RR): the ground's vertical reaction force on the foot (N, >= 0), the
         net over its contacts (a force plate's reading; on flat ground the normal force); a touching
         foot reads > 0 even at zero force. From the foot sensors (:func:`add_foot_sensors`)."""
+        return self._feet()[0]
+
+    def _feet(self) -> tuple[np.ndarray, np.ndarray]:
+        """:meth:`foot_forces` and the contacts (force > 0), in one pass over the foot sensors."""
         found_1, _, _, z_1, found_2, _, _, z_2, found_3, _, _, z_3, found_4, _, _, z_4 = self._foot_readings.tolist()
-        return np.array((max(-z_1, 1e-9) if found_1 else 0.0, max(-z_2, 1e-9) if found_2 else 0.0,
-                         max(-z_3, 1e-9) if found_3 else 0.0, max(-z_4, 1e-9) if found_4 else 0.0))
+        forces = np.array(((-z_1 if -z_1 > _LEAST_TOUCH_N else _LEAST_TOUCH_N) if found_1 else 0.0,
+                           (-z_2 if -z_2 > _LEAST_TOUCH_N else _LEAST_TOUCH_N) if found_2 else 0.0,
+                           (-z_3 if -z_3 > _LEAST_TOUCH_N else _LEAST_TOUCH_N) if found_3 else 0.0,
+                           (-z_4 if -z_4 > _LEAST_TOUCH_N else _LEAST_TOUCH_N) if found_4 else 0.0))
+        return forces, np.array((found_1 > 0.0, found_2 > 0.0, found_3 > 0.0, found_4 > 0.0))
 
     def joint_axes(self) -> np.ndarray:
         """``(len(state_joints), 3)``: each reported joint's axis in the trunk's frame at the current pose

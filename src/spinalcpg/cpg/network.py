@@ -306,7 +306,7 @@ class BatchedSpinalCPG:
             if key != self._command_key:
                 self._prepared = PreparedCommands(cmap, amplitude, steering, table)
                 self._command_key = key
-            return commands(table, cmap, amplitude, steering, self._prepared)
+            return self._prepared.apply(table)
         return commands(table, cmap, amplitude, steering)
 
     def _step_transition(self, dt: float) -> None:

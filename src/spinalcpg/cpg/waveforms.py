@@ -384,8 +384,13 @@ class PreparedCommands:
             self._low = -self._high
         self.may_clip = cmap.may_clip(amplitude, steering)
 
-    def small(self, table: PhasorTable) -> np.ndarray:
-        """The commands ``(N, 4 J)`` of a filled :class:`PhasorTable` (what :func:`commands` returns)."""
+    def apply(self, table) -> np.ndarray:
+        """The commands ``(N, 4 J)`` of the filled table (what :func:`commands` returns)."""
+        if table.elementwise:
+            out = _apply_per_leg(table, self.slot_channels, self.blocks)
+            if self.may_clip:  # one pass, vectorised: 6x faster here than np.minimum + np.maximum
+                np.clip(out, -1.0, 1.0, out=out)
+            return out
         out = np.dot(table.flat, self.matrix)
         if self.may_clip:
             np.minimum(out, self._high, out=out)
@@ -407,37 +412,25 @@ def commands(table, cmap: CommandMap, amplitude, steering,
 
     Large tables return a Fortran-ordered array (a transposed view of ``(4 J, N)``).
     """
-    scalar = isinstance(amplitude, float) and isinstance(steering, float)
-    if scalar:
-        if prepared is None:
-            prepared = PreparedCommands(cmap, amplitude, steering, table)
-        if not table.elementwise:
-            return prepared.small(table)
-        out = _apply_per_leg(table, prepared.slot_channels, prepared.blocks)
-        may_clip = prepared.may_clip
+    if isinstance(amplitude, float) and isinstance(steering, float):
+        return (prepared or PreparedCommands(cmap, amplitude, steering, table)).apply(table)
+    steered = not (isinstance(steering, float) and steering == 0.0)
+    if table.elementwise:
+        dtype = table.dtype
+        straight, per_steering = cmap.cast_blocks(dtype)
+        out = _apply_per_leg(table, cmap.slot_channels[False], straight)
+        if steered:
+            steer = np.reshape(np.asarray(steering, dtype), (-1, 1))
+            out += steer * _apply_per_leg(table, cmap.slot_channels[True], per_steering)
+        out *= np.reshape(np.asarray(amplitude, dtype), (-1, 1))
     else:
-        steered = not (isinstance(steering, float) and steering == 0.0)
-        if table.elementwise:
-            dtype = table.dtype
-            straight, per_steering = cmap.cast_blocks(dtype)
-            out = _apply_per_leg(table, cmap.slot_channels[False], straight)
-            if steered:
-                steer = np.reshape(np.asarray(steering, dtype), (-1, 1))
-                out += steer * _apply_per_leg(table, cmap.slot_channels[True], per_steering)
-            out *= np.reshape(np.asarray(amplitude, dtype), (-1, 1))
-        else:
-            straight, per_steering = table.fold(cmap)
-            out = table.flat @ straight
-            if steered:
-                out += np.reshape(np.asarray(steering, table.dtype), (-1, 1)) * (table.flat @ per_steering)
-            out *= np.reshape(np.asarray(amplitude, table.dtype), (-1, 1))
-        may_clip = cmap.may_clip(amplitude, steering)
-    if may_clip:
-        if table.elementwise:  # one pass, vectorised: 6x faster here than np.minimum + np.maximum
-            np.clip(out, -1.0, 1.0, out=out)
-        else:  # small: half np.clip's call overhead
-            np.minimum(out, 1.0, out=out)
-            np.maximum(out, -1.0, out=out)
+        straight, per_steering = table.fold(cmap)
+        out = table.flat @ straight
+        if steered:
+            out += np.reshape(np.asarray(steering, table.dtype), (-1, 1)) * (table.flat @ per_steering)
+        out *= np.reshape(np.asarray(amplitude, table.dtype), (-1, 1))
+    if cmap.may_clip(amplitude, steering):
+        np.clip(out, -1.0, 1.0, out=out)
     return out
 
 

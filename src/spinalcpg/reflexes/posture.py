@@ -90,6 +90,7 @@ class Posture(Reflex):
         if walker.abd_slot is not None:
             self._roll_map[walker.slot(walker.abd_slot)] = -LEG_SIDE * gains.abd_gain
         self._maps = np.stack((self._roll_map, self._pitch_map))
+        self._terms, self._delta = np.zeros(2), np.zeros(n)  # (r, p) and the correction, written each step
         # the largest |delta| per unit |r| and |p|: below the limit no clip is needed (the common case)
         self._roll_peak, self._pitch_peak = float(np.abs(self._roll_map).max()), float(np.abs(self._pitch_map).max())
         self._follow = min(walker.dt / gains.adapt_s, 1.0) if gains.adapt_s > 0.0 else 0.0
@@ -113,7 +114,9 @@ class Posture(Reflex):
         roll, pitch = s.roll - self._roll_ref, s.pitch - self._pitch_ref
         r = scale * (g.roll_gain * (roll - min(max(roll, -db), db)) + g.rate_gain * roll_rate)
         p = scale * (g.pitch_gain * (pitch - min(max(pitch, -db), db)) + g.rate_gain * pitch_rate)
-        delta = np.dot((r, p), self._maps)
+        terms = self._terms
+        terms[0], terms[1] = r, p
+        delta = np.dot(terms, self._maps, out=self._delta)
         if abs(r) * self._roll_peak + abs(p) * self._pitch_peak > g.limit:
             np.maximum(np.minimum(delta, g.limit, out=delta), -g.limit, out=delta)
         signals.command = signals.command + delta
