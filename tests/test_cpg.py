@@ -251,8 +251,9 @@ def test_commands_stay_in_range_whether_or_not_the_bound_skips_the_clip(
         assert np.all(np.isfinite(out)) and np.all(np.abs(out) <= 1.0)
 
 
-def test_a_copied_batch_of_cpgs_is_independent():
-    batch = BatchedSpinalCPG(ELEMENTWISE_MIN_BATCH + 1, 12, 3, dtype=np.float32)
+@pytest.mark.parametrize("n", [1, 3, ELEMENTWISE_MIN_BATCH + 1])
+def test_a_copied_batch_of_cpgs_is_independent(n):
+    batch = BatchedSpinalCPG(n, 12, 3, dtype=np.float32)
     batch.compute(0.01)
     twin = copy.deepcopy(batch)
     np.testing.assert_array_equal(twin.compute(0.01), batch.compute(0.01))

@@ -66,12 +66,12 @@ channel     waveform (``psi``: the duty-factor-warped phase)
 (``T`` = the phase-shifted terms, :func:`shifted_terms`: 2 for [hip, knee] and
 [abd, hip, knee] legs and for tendons, 3 with the ankle.) Commands are ``table^T @ K`` with ``K`` derived once
 per config (:class:`CommandMap`). Without a duty-factor warp the ``S_t`` are
-linear in ``(cos, sin)``, so the oscillator step and their read-out can be one
-matrix product (:class:`WaveformMap`); with one, they are linear in the powers
-``[1, c, .., c^K, s, s c, .., s c^(K-1)]`` of the phasor ``(c, s)``, so a second
-product gives them. A step of any batch size is a handful of numpy calls on
-preallocated memory
-(:class:`spinalcpg.cpg.waveforms.WaveformTable`).
+linear in ``(cos, sin)``; with one, they are linear in ``cos(h phase)`` and
+``sin(h phase)``, h <= K (their series, :attr:`WaveformMap.series`), which are the parts
+of the phasor's powers ``z^h`` and polynomials in ``(c, s)``
+(``[1, c, .., c^K, s, s c, .., s c^(K-1)]``, :attr:`WaveformMap.weights`). A step of
+any batch size is a handful of numpy calls on preallocated memory
+(:mod:`spinalcpg.cpg.waveforms`: the powers of ``z`` for small batches, of ``(c, s)`` for large ones).
 """
 
 from __future__ import annotations

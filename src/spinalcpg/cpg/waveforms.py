@@ -9,7 +9,7 @@ rollout), where numpy's per-call overhead is what costs, :class:`PhasorTable` ke
 leg's phasor ``z = exp(i phase)`` as a complex number and a step is
 
 1. ``z <- z @ M``, then ``z / |z|``: the oscillator step (:func:`~spinalcpg.cpg.oscillators.step_matrix`);
-2. the powers ``z^2 .. z^H`` (two products): ``cos(h phase)`` and ``sin(h phase)`` are their
+2. the powers ``z^2 .. z^H`` (one product each): ``cos(h phase)`` and ``sin(h phase)`` are their
    real and imaginary parts, so every wave, warped by the duty factor or not, is linear in
    them (its Fourier series, :attr:`~spinalcpg.cpg.patterns.WaveformMap.series`; no arctan2,
    no sine);
@@ -97,7 +97,7 @@ class PhasorTable:
     Attributes:
         features: ``(N, P)``, per robot: the powers ``z^0 .. z^H`` of the four legs' phasors
             (``H + 1`` blocks of four complex numbers, stored as (real, imaginary) pairs; ``H`` =
-            :data:`~spinalcpg.patterns.WARP_HARMONICS` warped, 1 not), then ``max(S_t, 0)`` for
+            :data:`~spinalcpg.cpg.patterns.WARP_HARMONICS` warped, 1 not), then ``max(S_t, 0)`` for
             each rectified term (four legs each), then the bump ``sqrt(1 - cos(phase))`` (four legs).
         flat: the same array (what a folded command matrix multiplies).
         z: ``(N, 4)`` view of the phasors (the oscillator state, ``z^1``).
