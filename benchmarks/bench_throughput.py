@@ -2,12 +2,11 @@
 
 1. Closed loop: the control loop (:mod:`spinalcpg.sim.loop`: brainstem, CPG,
    the ``--reflexes``, the body's PD target mapping, physics, actuator-work
-   bookkeeping from the power sensors' history and the sensory state read every step) for ``--seconds`` of
+   bookkeeping and the sensory state read every step) for ``--seconds`` of
    simulated trot; the controls sent at each control step are recorded.
-2. Raw: the same model from the same start, stepping ``mujoco.mj_step`` (one call of
-   ``n_substeps`` physics steps per control period) with the recorded controls replayed,
-   so that both runs do the same contact and solver work (a standing robot steps about
-   2.5x faster than a trotting one).
+2. Raw: the same model from the same start, stepping ``mujoco.mj_step`` with the
+   recorded controls replayed, so that both runs do the same contact and solver
+   work (a standing robot steps about 2.5x faster than a trotting one).
 3. Full rollout: ``run_rollout`` (adds state read-out, fall checks and metrics).
 
 Prints physics steps per second of each (CPU time of this process, so that other
@@ -51,7 +50,8 @@ def raw(body, ctrls):
     t0 = time.process_time()
     for ctrl in ctrls:
         d.ctrl[:] = ctrl
-        mujoco.mj_step(m, d, n_sub)  # one call per control period, as the body steps (faster than n calls)
+        for _ in range(n_sub):
+            mujoco.mj_step(m, d)
     return time.process_time() - t0
 
 

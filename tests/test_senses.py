@@ -54,37 +54,3 @@ def test_a_model_without_foot_sensors_is_refused():
     bare = mujoco.MjSpec.from_file(ant_xml_path()).compile()
     with pytest.raises(ValueError, match="foot contact sensors"):
         AntBody(model=bare)
-
-
-def test_a_model_without_power_sensors_or_with_too_short_ones_is_refused():
-    from spinalcpg.bodies import get_robot
-    from spinalcpg.bodies.ant import AntBody, ant_xml_path
-    from spinalcpg.bodies.base import add_foot_sensors, power_sensor_names
-
-    feet_only = add_foot_sensors(mujoco.MjSpec.from_file(ant_xml_path()), AntBody.foot_geoms)
-    with pytest.raises(ValueError, match="actuator power sensors"):
-        AntBody(model=feet_only.compile())
-    dm = get_robot("dm-quadruped")
-    short = dm.model_spec()  # 2 physics steps per control period (its default profile: 10 ms)
-    for i in range(len(short.actuators)):
-        for name in power_sensor_names(i):
-            short.sensor(name).nsample = 1
-    with pytest.raises(ValueError, match="keep >= 2 samples"):
-        dm.body_type(model=short.compile())
-
-
-def test_the_power_history_gives_each_control_periods_forces_and_velocities():
-    """The samples the body reads for one control step are the actuator forces and velocities of its
-    physics steps, newest first (checked against the data after each step)."""
-    body = make_body("dm-quadruped")
-    m, d = body.model, body.data
-    body.reset()
-    forces, speeds = [], []
-    for _ in range(body.n_substeps + 3):  # the cursor wraps around the history
-        mujoco.mj_step(m, d)
-        forces.append(d.actuator_force.copy())
-        speeds.append(d.actuator_velocity.copy())
-    newest = body._newest[int(d.history[body._cursor_adr])]
-    read = d.history[newest].reshape(2, m.nu, body.n_substeps)
-    np.testing.assert_array_equal(read[0], np.array(forces[::-1][: body.n_substeps]).T)
-    np.testing.assert_array_equal(read[1], np.array(speeds[::-1][: body.n_substeps]).T)

@@ -70,7 +70,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, add_body_sensors, centred_facing_forward, check_control_dt, package_folder
+from spinalcpg.bodies.base import MujocoBody, add_foot_sensors, centred_facing_forward, check_control_dt, package_folder
 from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_2, LEGS
 from spinalcpg.params import check_number
@@ -162,8 +162,8 @@ def ant_xml_path() -> str:
 
 def ant_spec() -> mujoco.MjSpec:
     """Gymnasium's ant.xml as shipped (the Ant on its flat floor), as a fresh ``mujoco.MjSpec``, with the
-    foot contact and actuator power sensors (:func:`~spinalcpg.bodies.base.add_body_sensors`)."""
-    return add_body_sensors(mujoco.MjSpec.from_file(ant_xml_path()), AntBody.foot_geoms)
+    foot contact sensors (:func:`~spinalcpg.bodies.base.add_foot_sensors`)."""
+    return add_foot_sensors(mujoco.MjSpec.from_file(ant_xml_path()), AntBody.foot_geoms)
 
 
 class AntBody(MujocoBody):

@@ -161,12 +161,11 @@ class MujocoBody:
         self.ground_height = flat_ground  # a scene's terrain replaces it (set_ground)
         self.mass = float(m.body_subtreemass[self._trunk_id])
         # force x velocity of each actuator in each physics step of the last control steps (a block of
-        # POWER_BLOCK_STEPS of them), read from the power sensors' history once per control step and
-        # summed as |.| into _work when the block is full (numpy calls cost more than the arithmetic)
-        self._cursor_adr, self._newest = _power_history(m, self.n_substeps)
-        self._power = np.empty((POWER_BLOCK_STEPS, m.nu * self.n_substeps))
+        # POWER_BLOCK_STEPS of them), summed as |.| into _work when the block is full: the sum costs
+        # two numpy calls, which one control step would otherwise pay
+        self._power = np.empty((POWER_BLOCK_STEPS, self.n_substeps, m.nu))
         self._bind_views()
-        self._work = 0.0  # sum of |force x velocity| over the full blocks since reset
+        self._work = np.zeros(m.nu)  # sum of |force x velocity| over the full blocks since reset
         self._filled = 0  # control steps of the block written
         # the clip's bounds for the gait's commands, as arrays (a float operand costs more)
         self._high = np.ones(self.n_commands)
@@ -176,17 +175,17 @@ class MujocoBody:
         self.standing_height = self.state().height
 
     #: attributes that are views into ``data`` or ``_power`` (rebuilt, not copied, by copy and pickle)
-    _VIEWS = ("_root_qpos", "_root_qvel", "_qpos", "_qvel", "_ctrl", "_history", "_power_rows",
+    _VIEWS = ("_root_qpos", "_root_qvel", "_qpos", "_qvel", "_ctrl", "_force", "_velocity", "_power_rows",
               "_foot_readings")
 
     def _bind_views(self) -> None:
         """Views into MjData stay valid across mj_step; made once, they cost nothing per step."""
-        self._power_rows = list(self._power)  # one row per control step of a block
+        self._power_rows = [list(block) for block in self._power]  # per control step of a block, its rows
         d = self.data
         self._root_qpos, self._root_qvel = d.qpos[:7], d.qvel[:6]  # the trunk's free joint
         self._qpos, self._qvel = d.qpos, d.qvel
         self._ctrl = d.ctrl
-        self._history = d.history
+        self._force, self._velocity = d.actuator_force, d.actuator_velocity
         self._foot_readings = d.sensordata[self._foot_sensors]
 
     def __getstate__(self) -> dict:
@@ -236,7 +235,7 @@ class MujocoBody:
             self._perturb(rng, perturbation)
         if start != "upright":
             self._drop_turned(rng, start)
-        self._work = 0.0
+        self._work[:] = 0.0
         self._filled = 0
         mujoco.mj_forward(self.model, self.data)
         self._ctrl_from_command(np.zeros(self.n_commands))
@@ -271,13 +270,14 @@ class MujocoBody:
         else:
             raise ValueError(f"limit must be a number in [1, {MAX_COMMAND_LIMIT:g}], got {limit!r}")
         self._ctrl_from_command(clipped)
-        mujoco.mj_step(self.model, self.data, self.n_substeps)
-        history = self._history
-        force, velocity = history[self._newest[int(history[self._cursor_adr])]]
-        np.multiply(force, velocity, out=self._power_rows[self._filled])
+        m, d = self.model, self.data
+        force, velocity = self._force, self._velocity
+        for row in self._power_rows[self._filled]:
+            mujoco.mj_step(m, d)
+            np.multiply(force, velocity, out=row)
         self._filled += 1
         if self._filled == POWER_BLOCK_STEPS:
-            self._work += float(np.abs(self._power).sum())
+            self._work += np.abs(self._power).sum(axis=(0, 1))
             self._filled = 0
 
     @property
@@ -285,7 +285,7 @@ class MujocoBody:
         """Actuator work since reset (J): sum of ``|force x velocity| x timestep`` over
         actuators and physics steps."""
         open_block = np.abs(self._power[: self._filled]).sum()
-        return float(self._work + open_block) * self.model.opt.timestep
+        return float(self._work.sum() + open_block) * self.model.opt.timestep
 
     def state(self) -> BodyState:
         """The robot's state now, in the package's conventions.
@@ -423,54 +423,6 @@ def add_foot_sensors(spec: mujoco.MjSpec, foot_geoms: tuple[str, ...]) -> mujoco
 
 #: Longest control period a body accepts (s).
 MAX_CONTROL_DT_S: float = 0.1
-
-
-def power_sensor_names(index: int) -> tuple[str, str]:
-    """Names of the force and the velocity sensor of the model's actuator ``index`` (see :func:`add_power_sensors`)."""
-    return f"spinalcpg_force_{index}", f"spinalcpg_speed_{index}"
-
-
-def add_power_sensors(spec: mujoco.MjSpec) -> mujoco.MjSpec:
-    """Add to ``spec`` an actuator-force and an actuator-velocity sensor per actuator, each keeping a
-    history of its last ``ceil(MAX_CONTROL_DT_S / timestep)`` physics steps (MuJoCo's ``nsample``):
-    the body reads one control period's forces and velocities from it at once, for the actuators' work,
-    instead of after each physics step. An unnamed actuator is named ``spinalcpg_actuator_<i>``
-    (a sensor names its actuator). Returns ``spec``."""
-    samples = math.ceil(MAX_CONTROL_DT_S / spec.option.timestep - 1e-9)
-    for i, actuator in enumerate(spec.actuators):
-        if not actuator.name:
-            actuator.name = f"spinalcpg_actuator_{i}"
-        for name, kind in zip(power_sensor_names(i), (mujoco.mjtSensor.mjSENS_ACTUATORFRC,
-                                                      mujoco.mjtSensor.mjSENS_ACTUATORVEL), strict=True):
-            sensor = spec.add_sensor(name=name, type=kind, objtype=mujoco.mjtObj.mjOBJ_ACTUATOR, objname=actuator.name)
-            sensor.nsample = samples
-    return spec
-
-
-def add_body_sensors(spec: mujoco.MjSpec, foot_geoms: tuple[str, ...]) -> mujoco.MjSpec:
-    """The sensors every body reads: :func:`add_foot_sensors` and :func:`add_power_sensors`. Returns ``spec``."""
-    return add_power_sensors(add_foot_sensors(spec, foot_geoms))
-
-
-def _power_history(m: mujoco.MjModel, n_substeps: int) -> tuple[int, np.ndarray]:
-    """Where :func:`add_power_sensors`'s histories sit in ``MjData.history``: the address of one
-    history's cursor (the slot of the newest sample; every sensor samples every step, so all cursors
-    agree) and, per cursor value, the addresses of the newest ``n_substeps`` samples, ``(samples, 2,
-    nu x n_substeps)`` (forces, then velocities). ValueError if the sensors are absent or too short."""
-    ids = np.array([[mujoco.mj_name2id(m, mujoco.mjtObj.mjOBJ_SENSOR, name) for name in power_sensor_names(i)]
-                    for i in range(m.nu)]).T.reshape(2, m.nu)
-    if m.nu == 0 or ids.min() < 0:
-        raise ValueError("the model lacks the actuator power sensors: build it from the robot's model spec "
-                         "(they carry them) or add them with spinalcpg.bodies.base.add_body_sensors")
-    samples = int(m.sensor_history[ids[0, 0], 0])
-    if (m.sensor_history[ids, 0] != samples).any() or (m.sensor_dim[ids] != 1).any() or samples < n_substeps:
-        raise ValueError(f"the power sensors must keep >= {n_substeps} samples (control_dt / timestep), "
-                         f"as add_power_sensors makes them")
-    # a history of a 1-d sensor: [_, cursor, times x samples, values x samples]
-    values = m.sensor_historyadr[ids][..., None] + 2 + samples  # (2, nu, 1)
-    newest = (np.arange(samples)[:, None] - np.arange(n_substeps)[None, :]) % samples  # (cursor, k)
-    table = values[None] + newest[:, None, None, :]  # (cursor, 2, nu, k)
-    return int(m.sensor_historyadr[ids[0, 0]]) + 1, table.reshape(samples, 2, -1)
 
 
 def check_control_dt(value, timestep: float) -> float:

@@ -80,7 +80,7 @@ from dataclasses import dataclass, fields
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, add_body_sensors, centred_facing_forward, check_control_dt, package_folder
+from spinalcpg.bodies.base import MujocoBody, add_foot_sensors, centred_facing_forward, check_control_dt, package_folder
 from spinalcpg.conventions import LEG_SIDE, LEGS, TENDON_CHANNELS
 
 #: Physics timestep of dm_control's quadruped (s).
@@ -226,8 +226,8 @@ def dm_quadruped_xml() -> str:
 
 def dm_quadruped_spec() -> mujoco.MjSpec:
     """dm_control's quadruped on its flat floor (no rangefinders; see :func:`dm_quadruped_xml`), as a fresh
-    spec, with the foot contact and actuator power sensors (:func:`~spinalcpg.bodies.base.add_body_sensors`)."""
-    return add_body_sensors(mujoco.MjSpec.from_string(dm_quadruped_xml()), DmQuadrupedBody.foot_geoms)
+    spec, with the foot contact sensors (:func:`~spinalcpg.bodies.base.add_foot_sensors`)."""
+    return add_foot_sensors(mujoco.MjSpec.from_string(dm_quadruped_xml()), DmQuadrupedBody.foot_geoms)
 
 
 class DmQuadrupedBody(MujocoBody):

@@ -40,7 +40,7 @@ from dataclasses import dataclass
 import mujoco
 import numpy as np
 
-from spinalcpg.bodies.base import MujocoBody, add_body_sensors, check_control_dt
+from spinalcpg.bodies.base import MujocoBody, add_foot_sensors, check_control_dt
 from spinalcpg.bodies.joint_pd import ServoChannel, make_position_servos
 from spinalcpg.conventions import JOINTS_3, LEG_SIDE, LEGS
 
@@ -124,7 +124,7 @@ class Go2Profile:
 
 def go2_spec() -> mujoco.MjSpec:
     """The menagerie Go2's default scene (the robot on a flat floor) as a fresh ``mujoco.MjSpec``,
-    with the foot contact and actuator power sensors (:func:`~spinalcpg.bodies.base.add_body_sensors`).
+    with the foot contact sensors (:func:`~spinalcpg.bodies.base.add_foot_sensors`).
 
     Raises:
         RuntimeError: if ``mujoco_menagerie`` is missing or cannot produce the model
@@ -140,7 +140,7 @@ def go2_spec() -> mujoco.MjSpec:
             f"{type(exc).__name__}: {exc}. Install mujoco-menagerie with network access, or set "
             "MENAGERIE_ROOT to a folder that contains unitree_go2/ (an offline copy of the menagerie)."
         ) from exc
-    return add_body_sensors(spec, Go2Body.foot_geoms)
+    return add_foot_sensors(spec, Go2Body.foot_geoms)
 
 
 class Go2Body(MujocoBody):
