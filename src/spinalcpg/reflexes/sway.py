@@ -136,15 +136,17 @@ class Sway(Reflex):
         if not self._active:
             return
         g, s = self.gains, signals.state
-        scale = (1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)) * self._hill(s.pitch)
+        hill = self._hill(s.pitch)  # its filter follows the pitch every step
+        w = float(s.angular_velocity[0])
+        triggered = abs(w) >= g.trigger
+        if not triggered and self.on_s <= 0.0:  # off (every step on flat ground): nothing more to do
+            return
+        scale = (1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)) * hill
         if scale <= 0.0:
             self.on_s = 0.0
             return
-        w = float(s.angular_velocity[0])
-        if abs(w) >= g.trigger:
+        if triggered:
             self.on_s = g.hold_s
-        elif self.on_s <= 0.0:
-            return
         self.on_s -= self.walker.dt
         v = self.lateral_velocity = self._odometry(s, w)
         lim = g.limit
