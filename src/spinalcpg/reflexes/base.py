@@ -128,10 +128,11 @@ class HillRelief:
 
     def __call__(self, pitch: float) -> float:
         """Update with this step's pitch (rad); the share (0..1) of the reflex to apply."""
-        self.pitch += (pitch - self.pitch) * self._follow
-        if not self.off_rad:
+        sustained = self.pitch = self.pitch + (pitch - self.pitch) * self._follow
+        if not self.off_rad or sustained >= 0.0:
             return 1.0
-        return min(max(2.0 + 2.0 * min(self.pitch, 0.0) / self.off_rad, 0.0), 1.0)
+        share = 2.0 + 2.0 * sustained / self.off_rad  # (comparisons: cheaper than min and max, every step)
+        return 1.0 if share >= 1.0 else (share if share > 0.0 else 0.0)
 
 
 class Reflex:
