@@ -117,7 +117,7 @@ class PhasorTable:
         n_nonlinear = N_LEGS * (len(self.rectified) + 1)
         self.features = self.flat = np.zeros((n, n_powers + n_nonlinear), self.dtype)
         powers = self.features[:, :n_powers].view(_COMPLEX[self.dtype]).reshape(n, harmonics + 1, N_LEGS)
-        powers[:, 0] = 1.0  # z^0, never written again
+        powers[:, :2] = 1.0  # z^0 (never written again) and the phasors, until set
         self.z = powers[:, 1]
         self._powers_flat = self.features[:, :n_powers]
         self._nonlinear = self.features[:, n_powers:]
