@@ -269,3 +269,24 @@ def test_steering_amp_relief_shortens_every_stride_in_proportion_to_the_turn(ste
         a = relieved.compute(0.01, steering=steering)
         b = plain.compute(0.01, steering=steering, amp_scale=1.0 - 0.5 * abs(steering))
     np.testing.assert_allclose(a, b, rtol=1e-12, atol=1e-15)
+
+
+@pytest.mark.parametrize("n", [5, ELEMENTWISE_MIN_BATCH + 2])
+@pytest.mark.parametrize("name", ["spec", "shaped-warped", "ankle"])
+def test_a_batch_with_per_robot_inputs_steps_each_robot_as_alone(name, n):
+    """Per-robot frequency (each robot's own phase turn), steering and arousal, in a small batch (the
+    phasor strategy, several robots) and a large one (the channel table): each robot as if stepped alone."""
+    config, jpl = STRATEGY_CONFIGS[name]
+    rng = np.random.default_rng(3)
+    phases = rng.uniform(0, TWO_PI, (n, 4))
+    freq, steer, arousal = rng.uniform(0.5, 1.5, n), rng.uniform(-1, 1, n), rng.uniform(0, 1, n)
+    batch = BatchedSpinalCPG(n, 4 * jpl, jpl, config)
+    batch.reset(phases)
+    out = np.array([batch.compute(0.01, arousal=arousal, freq_scale=freq, steering=steer) for _ in range(30)])
+    for r in (0, n - 1):
+        alone = BatchedSpinalCPG(1, 4 * jpl, jpl, config)
+        alone.reset(phases[r: r + 1])
+        for k in range(30):
+            step = alone.compute(0.01, arousal=float(arousal[r]), freq_scale=float(freq[r]), steering=float(steer[r]))
+            np.testing.assert_allclose(out[k, r], step[0], atol=1e-12)
+        np.testing.assert_allclose(batch.phasors[r], alone.phasors[0], atol=1e-12)
