@@ -24,10 +24,10 @@ DT = 0.01
 Z3 = np.zeros(3)
 
 
-def _state(t: float, roll_rate: float = 0.0, pitch: float = 0.0) -> BodyState:
+def _state(t: float, roll_rate: float = 0.0, pitch: float = 0.0, feet: int = 4) -> BodyState:
     return BodyState(time=t, position=Z3, yaw=0.0, up_z=1.0, height=0.3, linear_velocity=Z3, yaw_rate=0.0,
-                     joint_positions=np.zeros(12), joint_velocities=np.zeros(12), foot_contacts=np.ones(4, bool),
-                     pitch=pitch, angular_velocity=np.array([roll_rate, 0.0, 0.0]))
+                     joint_positions=np.zeros(12), joint_velocities=np.zeros(12),
+                     foot_contacts=np.arange(4) < feet, pitch=pitch, angular_velocity=np.array([roll_rate, 0.0, 0.0]))
 
 
 def _run(caution: TerrainCaution, t0: float, seconds: float, **state) -> list[str | None]:
@@ -57,6 +57,22 @@ def test_a_shaking_or_tilted_trunk_brings_care_back_and_each_return_waits_longer
     assert caution.calm_needed_s == pytest.approx(4.5)
     caution.reset()
     assert caution.careful and caution.calm_needed_s == gains.calm_s
+
+
+def test_too_few_loaded_feet_give_up_the_fast_gait():
+    """The support cue: the low-passed count of feet in contact falls below support_feet (ice: the feet skate)."""
+    gains = CautionGains(calm_s=0.5, settle_s=0.0)
+    caution = TerrainCaution("trot", DT, gains=gains)
+    _run(caution, 0.0, 3.0, feet=2)  # a trot: two feet down, calm
+    assert not caution.careful and caution.support == pytest.approx(2.0, abs=0.01)
+    gaits = _run(caution, 3.0, 1.0, feet=1)  # one foot down from here
+    first_careful = gaits.index(CAREFUL_GAIT)
+    # 2 -> 1 feet with tau 0.5 s: below 1.45 after 0.5 ln(1 / 0.45) = 0.40 s
+    assert first_careful * DT == pytest.approx(0.5 * np.log(1 / 0.45), abs=2 * DT)
+    assert caution.calm_needed_s == pytest.approx(gains.calm_s * gains.backoff)
+    off = TerrainCaution("trot", DT, gains=CautionGains(calm_s=0.5, settle_s=0.0, support_feet=0.0))
+    _run(off, 0.0, 3.0, feet=2)
+    assert set(_run(off, 3.0, 2.0, feet=0)) == {"trot"}  # 0: no support cue
 
 
 def test_the_start_wobble_is_no_terrain_and_the_wrapped_gait_is_kept():

@@ -5,7 +5,8 @@ slippery or steep ground they shorten and slow their stride and keep more feet
 down (cats on a slope, Carlson-Kuhta et al. 1998; horses choose gaits by terrain as
 well as speed). The cue is the vestibular system's: how hard the trunk is shaken
 (the semicircular canals) and how far it tilts (the otoliths), both read here from
-the IMU, never from a map of the terrain.
+the IMU, and how many feet bear the body (the support cue below, from the foot contacts);
+never from a map of the terrain.
 
 Sensed each control step, low-passed with time constant ``tau_s``::
 
@@ -29,6 +30,15 @@ The CPG morphs between the two as between any gaits
 :data:`CAREFUL_ENTRY_S`; while the careful gait is named, the :data:`CARE_REFLEXES` act too
 (:func:`spinalcpg.sim.conditions.run_walk` adds them, gated by the gait:
 :class:`~spinalcpg.reflexes.base.GaitGated`).
+
+**Support cue.** Load receptors in the legs tell the spinal and brainstem circuits how much each limb
+bears (Duysens, Clarac & Cruse, "Load-regulating mechanisms in gait and posture", Physiol Rev 2000).
+Each step the count of feet in contact (the foot contact sensors) is low-passed with ``support_tau_s``;
+while the fast gait is walked (after ``settle_s``), a count below ``support_feet`` brings the careful gait
+back as the IMU's cues do (with the same ``backoff``). On ice the IMU is calm under the careful gait, the fast
+trot is tried and slips: measured on the Go2 (seeds 0-9, 20 s, the fast trot's lowest 0.5 s count after its
+first 0.5 s): 0.98-1.29 feet on friction 0.3 (its feet skate: none loaded 37 % of the time, against 19 % on
+flat ground), 1.63 on flat ground, 1.65-1.78 in turns at steering +-0.5; the default 1.45 lies between.
 
 **Descent brake.** On a descent the stride is slowed: while the low-passed pitch (same
 ``tau_s``) is nose down by more than ``descent_pitch_rad`` (0.12 rad, 6.9 deg) the drive's
@@ -55,6 +65,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import BodyState
+from spinalcpg.conventions import N_LEGS
 from spinalcpg.cpg.drive import Drive, descending_drive, reset_descending
 from spinalcpg.params import check_fields, check_number, param
 
@@ -92,6 +103,9 @@ class CautionGains:
         descent_pitch_rad: low-passed nose-down pitch above which the descent brake acts [rad, (0, 1.5]];
             default 0.12.
         descent_cadence: the drive's frequency factor on a descent [-, (0, 1]]; default 0.85 (1: no brake).
+        support_feet: low-passed count of feet in contact below which the fast gait is given up [feet, [0, 4]];
+            default 1.45 (0: no support cue).
+        support_tau_s: the count's low-pass time constant [s, (0, 5]]; default 0.5.
     """
 
     shake_rps: float = param(1.5, "rad/s", 0.0, 20.0, "RMS trunk rate that calls for care", open_low=True)
@@ -104,6 +118,8 @@ class CautionGains:
     steering_relief: float = param(1.5, "-", 0.0, 10.0, "thresholds raised per unit |steering|")
     descent_pitch_rad: float = param(0.12, "rad", 0.0, 1.5, "nose-down pitch of a descent", open_low=True)
     descent_cadence: float = param(0.85, "-", 0.0, 1.0, "frequency factor on a descent", open_low=True)
+    support_feet: float = param(1.45, "feet", 0.0, 4.0, "loaded feet below which the fast gait is given up")
+    support_tau_s: float = param(0.5, "s", 0.0, 5.0, "low-pass time constant of the loaded feet", open_low=True)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -125,6 +141,7 @@ class TerrainCaution:
         shake: the low-passed RMS trunk rate (rad/s).
         tilt: the low-passed trunk tilt (rad).
         pitch: the low-passed pitch (rad, + nose down); above ``descent_pitch_rad`` the descent brake acts.
+        support: the low-passed count of feet in contact (0..4; 4 after a reset, the robot standing).
         calm_needed_s: the calm time the next try of the fast gait waits for (s).
     """
 
@@ -135,11 +152,12 @@ class TerrainCaution:
         check_number("dt", dt, 0.0, math.inf, unit="s", open_low=True)
         self.home_gait, self.descending, self.gains = home_gait, descending, gains
         self._follow = 1.0 - math.exp(-dt / gains.tau_s)
+        self._support_follow = 1.0 - math.exp(-dt / gains.support_tau_s)
         self._dt = float(dt)
         self.reset()
 
     def reset(self) -> None:
-        self.careful, self.shake, self.tilt, self.pitch = True, 0.0, 0.0, 0.0
+        self.careful, self.shake, self.tilt, self.pitch, self.support = True, 0.0, 0.0, 0.0, float(N_LEGS)
         self._rate_sq, self._calm_for, self.calm_needed_s = 0.0, 0.0, self.gains.calm_s
         reset_descending(self.descending)
 
@@ -151,10 +169,12 @@ class TerrainCaution:
         self.tilt += (math.hypot(state.roll, state.pitch) - self.tilt) * k
         self.pitch += (state.pitch - self.pitch) * k
         self.shake = math.sqrt(self._rate_sq)
+        self.support += (sum(state.foot_contacts.tolist()) - self.support) * self._support_follow
         relief = 1.0 + g.steering_relief * min(abs(drive.steering), 1.0)
         shake, tilt = self.shake / relief, self.tilt / relief
         if not self.careful:
-            if state.time >= g.settle_s and (shake > g.shake_rps or tilt > g.tilt_rad):
+            if state.time >= g.settle_s and (shake > g.shake_rps or tilt > g.tilt_rad
+                                             or self.support < g.support_feet):
                 self.careful, self._calm_for = True, 0.0
                 self.calm_needed_s *= g.backoff
         elif shake < g.release * g.shake_rps and tilt < g.release * g.tilt_rad:
