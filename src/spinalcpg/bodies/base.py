@@ -322,7 +322,7 @@ class MujocoBody:
 
     def foot_contacts(self) -> np.ndarray:
         """Per leg (FL, FR, RL, RR): True where the foot geom touches the ground."""
-        return self.foot_forces() > 0.0
+        return self._feet()[1]
 
     def foot_forces(self) -> np.ndarray:
         """Per leg (FL, FR, RL, RR): the ground's vertical reaction force on the foot (N, >= 0), the

@@ -19,8 +19,9 @@ and 50 (seeds 0-49); the trotting robots' trunks stay above 0.96 under 1.5 m/s k
 or the program the gait's command comes back in over ``resume_s`` (0.5 s) rather than at once: a dm
 quadruped that had found its feet was tipped over by its gait's first steps (random starts 39 -> 41
 of 50 on seeds 0-49, 38 -> 38 on 2000-2049; the Go2 50/50 and the Ant 16/50 either way). A stand that
-has not levelled the trunk within ``stand_max_s`` (1 s) starts the program: the Go2 can rest on its side
-in the standing pose (up-axis z 0.64; its random starts on seeds 2000-2049 47 -> 49 of 50). The roll
+has not levelled the trunk within ``stand_max_s`` (1 s) starts the program: the Go2 can come to rest nose
+down on its front feet in the standing pose (up-axis z 0.64, pitch 0.87 rad, roll 0; its random starts
+on seeds 2000-2049 47 -> 49 of 50). The roll
 direction is fixed when the program starts, by the sign of the
 IMU's roll (the lower side is the one the trunk lies on; on its back either
 side will do). While it runs, the CPG's command is replaced by a pose that
@@ -122,7 +123,7 @@ class RightingGains:
         resume_s: after the program or a stand, the gait's command comes back in from the standing
             pose over this long [s, [0, 5]]; default 0.5 (0: at once).
         stand_max_s: a stand that has not levelled the trunk after this long starts the program [s, (0, 60]];
-            default 1 (the Go2 can rest on its side at up-axis z 0.64 in the standing pose).
+            default 1 (the Go2 can rest nose down on its front feet at up-axis z 0.64 in the standing pose).
         period_s: the rocking's period [s, (0, 5]]; default 0.8.
         reach: the largest ``|command|`` the program sends [-, [1, MAX_REACH]]; default 1.
         back, side: the poses on its back and on its side (:class:`RightingPose`); defaults:
