@@ -351,6 +351,19 @@ def test_sway_waits_for_a_push_holds_then_lets_go_and_yields_to_steering():
         SwayGains(trigger=0.0)
 
 
+def test_a_braked_drive_turns_sway_down_in_proportion_and_a_halt_turns_it_off():
+    pushed = np.array([-3.0, 0.0, 0.0])
+    corrections = {}
+    for amp in (1.0, 0.5, 0.0):
+        signals = _signals(angular_velocity=pushed, foot_forces=np.full(4, 80.0))
+        signals.drive = Drive(amp_scale=amp)
+        _sway()(signals)
+        corrections[amp] = signals.command - signals.cpg_command
+    assert np.abs(corrections[1.0]).max() > 0.5
+    np.testing.assert_allclose(corrections[0.5], 0.5 * corrections[1.0])  # the brake's 0.5: half the answer
+    assert np.abs(corrections[0.0]).max() == 0.0  # standing still: the reflex does not step for the robot
+
+
 def test_sensory_delay_shows_the_state_of_whole_steps_ago():
     delay = SensoryDelay(0.04, 0.01)
     seen = []

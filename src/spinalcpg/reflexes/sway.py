@@ -37,7 +37,11 @@ sinking side extend and those of the rising side shorten; and the swing feet
 of the side the trunk moves toward are lifted (``v`` > 0 shortens the left swing
 legs), so they do not catch the ground early. Descending modulation, as in the
 posture reflex: every correction is scaled by ``1 - steering_relief x |steering|``
-(none from ``|steering|`` 0.25 at the default), as a turn rolls the trunk too, and by a climb, sensed
+(none from ``|steering|`` 0.25 at the default), as a turn rolls the trunk too; by the drive's amplitude
+scale below 1 (``min(amp_scale, 1)``: a brake toward a halt turns it down with the stepping, off at a
+stand; the reflex acts through the stance and swing of the gait, and at full strength its rocking walked
+the Go2, braked to 0.1 by a ball, onto the ball at 1.8 m/s: 2 falls in the 20-placement ball table, 0
+with the relief); and by a climb, sensed
 as a sustained nose-up pitch (:class:`~spinalcpg.reflexes.base.HillRelief`: on a climb the trot rocks past
 the trigger, and the reflex, once on, keeps the Go2 from climbing). Measured on the Go2 (README,
 "Reflexes"): without it a 1.5 m/s kick lands the diagonal pair sideways, sets the
@@ -141,7 +145,8 @@ class Sway(Reflex):
         triggered = abs(w) >= g.trigger
         if not triggered and self.on_s <= 0.0:  # off (every step on flat ground): nothing more to do
             return
-        scale = (1.0 - g.steering_relief * min(abs(signals.drive.steering), 1.0)) * hill
+        drive = signals.drive
+        scale = (1.0 - g.steering_relief * min(abs(drive.steering), 1.0)) * hill * min(drive.amp_scale, 1.0)
         if scale <= 0.0:
             self.on_s = 0.0
             return
