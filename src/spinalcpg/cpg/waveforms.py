@@ -443,7 +443,10 @@ def _apply_per_leg(table: WaveformTable, slot_channels: list[list[int]], blocks:
     """
     values, n = table.values, table.values.shape[-1]
     if table.dtype == np.float32:
-        return np.matmul(blocks, values.transpose(1, 0, 2)).reshape(-1, n).T
+        # from the first channel a slot reads on (the oscillator state, channels 0 and 1, is read by
+        # none of the shipped maps): that much less memory to stream (44 -> 33 us for 4096 robots)
+        first = min((ch for channels in slot_channels for ch in channels), default=0)
+        return np.matmul(blocks[:, :, first:], values[first:].transpose(1, 0, 2)).reshape(-1, n).T
     out = np.empty((N_LEGS, len(slot_channels), n), table.dtype)
     scratch = table._scratch
     for j, channels in enumerate(slot_channels):
