@@ -77,3 +77,14 @@ def test_a_righting_search_writes_a_program_the_reflex_takes_and_refuses_bad_set
         RightingSearch(popsize=2)
     with pytest.raises(ValueError, match="start"):
         RightingSearch(start="side")
+    with pytest.raises(ValueError, match="deadline_s"):
+        RightingSearch(seconds=4.0, deadline_s=5.0)
+
+
+def test_a_shorter_deadline_counts_only_the_starts_righted_in_time():
+    time_s = np.arange(0.0, 4.0, 0.01)
+    up_z = np.where(time_s < 2.5, -0.9, 1.0)  # on its back, upright at 2.5 s
+    height = np.full_like(time_s, 0.3)
+    assert righted(time_s, up_z, height, 0.3)  # the figures' 3 s
+    assert not righted(time_s, up_z, height, 0.3, deadline_s=2.0)
+    assert righted(time_s, up_z, height, 0.3, deadline_s=2.6)

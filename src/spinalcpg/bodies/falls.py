@@ -30,10 +30,12 @@ def is_fallen(state: BodyState, standing_height: float) -> bool:
     return state.height < FALL_HEIGHT_FRACTION * standing_height or state.up_z < FALL_UP_Z
 
 
-def righted(time_s: np.ndarray, up_z: np.ndarray, height: np.ndarray, standing_height: float) -> bool:
+def righted(time_s: np.ndarray, up_z: np.ndarray, height: np.ndarray, standing_height: float,
+            deadline_s: float = RIGHTING_DEADLINE_S) -> bool:
     """Whether a run recorded as ``time_s`` (s), ``up_z`` and trunk ``height`` (m), one entry per
-    control step, was upright within the deadline and never fallen after that (module docstring)."""
-    up = np.flatnonzero((up_z > UPRIGHT_UP_Z) & (time_s <= RIGHTING_DEADLINE_S))
+    control step, was upright within ``deadline_s`` (s; the figures' :data:`RIGHTING_DEADLINE_S` by
+    default) and never fallen after that (module docstring)."""
+    up = np.flatnonzero((up_z > UPRIGHT_UP_Z) & (time_s <= deadline_s))
     if up.size == 0:
         return False
     after = slice(int(up[0]), None)

@@ -35,6 +35,9 @@ def add_parser(sub) -> None:
     p.add_argument("--starts", type=int, default=d.starts, help=f"random starts per evaluation (default {d.starts})")
     p.add_argument("--seed", type=int, default=d.seed, help=f"seed of the first start (default {d.seed})")
     p.add_argument("--seconds", type=float, default=d.seconds, help=f"each start's run (s, default {d.seconds:g})")
+    p.add_argument("--deadline", type=float, default=d.deadline_s,
+                   help=f"a start counts as righted if upright within this long (s, default {d.deadline_s:g}, the "
+                        f"figures' rule; shorter selects programs with time to spare on unseen starts)")
     p.add_argument("--generations", type=int, default=d.generations, help=f"default {d.generations}")
     p.add_argument("--popsize", type=int, default=d.popsize, help=f"default {d.popsize}")
     p.add_argument("--sigma", type=float, default=d.sigma,
@@ -56,7 +59,7 @@ def add_parser(sub) -> None:
 def run(args) -> int:
     settings = RightingSearch(reach=args.reach, starts=args.starts, seed=args.seed, seconds=args.seconds,
                               generations=args.generations, popsize=args.popsize, sigma=args.sigma,
-                              start=args.start)
+                              start=args.start, deadline_s=args.deadline)
     get_robot(args.robot)  # an unknown robot is refused, naming the registered ones, before anything runs
     check_outputs(args, out=(".json",))
     start_from = _start_program(args.start_from)

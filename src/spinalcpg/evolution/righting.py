@@ -8,7 +8,9 @@ defaults). Its fitness is measured from random starts (a uniformly random
 orientation, dropped, as dm_control's tasks start; :meth:`MujocoBody.reset`) on
 the robot's shipped trot with the default reflexes and this program: the
 fraction of starts *righted* (upright within the deadline and not fallen after,
-the robustness table's rule, :func:`spinalcpg.bodies.falls.righted`) plus
+the robustness table's rule, :func:`spinalcpg.bodies.falls.righted`, by default with the table's
+3 s deadline; a shorter ``deadline_s`` selects programs that right the robot with time to spare, for
+starts the search never saw) plus
 ``UP_WEIGHT`` x the mean up-axis z over each run's second half (a gradient
 where no start is righted yet). The starts use seeds ``seed .. seed + starts - 1``:
 choose ones the figures you report do not use (the table uses 0..49).
@@ -54,6 +56,8 @@ class RightingSearch:
         starts: random starts per evaluation [-, [1, 1000]]; default 16.
         seed: the first start's seed [-, [0, 1e9]]; default 1000 (away from the table's 0..49).
         seconds: each start's run [s, (RIGHTING_DEADLINE_S, 60]]; default 4.
+        deadline_s: a start counts as righted if upright within this long [s, (0, seconds]]; default
+            :data:`~spinalcpg.bodies.falls.RIGHTING_DEADLINE_S` (3, the figures' rule).
         generations: CMA-ES generations [-, [1, 10000]]; default 30.
         popsize: CMA-ES population [-, [4, 1000]]; default 10.
         sigma: CMA-ES initial step, as a fraction of ``reach`` [-, (0, 2]]; default 0.5.
@@ -66,6 +70,7 @@ class RightingSearch:
     starts: int = param(16, "-", 1, 1000, "random starts per evaluation", integer=True)
     seed: int = param(1000, "-", 0, 10 ** 9, "first start's seed", integer=True)
     seconds: float = param(4.0, "s", RIGHTING_DEADLINE_S, 60.0, "length of each start's run", open_low=True)
+    deadline_s: float = param(RIGHTING_DEADLINE_S, "s", 0.0, 60.0, "upright within this long counts", open_low=True)
     generations: int = param(30, "-", 1, 10_000, "CMA-ES generations", integer=True)
     popsize: int = param(10, "-", 4, 1000, "CMA-ES population", integer=True)
     sigma: float = param(0.5, "-", 0.0, 2.0, "initial step / reach", open_low=True)
@@ -73,6 +78,8 @@ class RightingSearch:
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.deadline_s > self.seconds:
+            raise ValueError(f"deadline_s must be <= seconds ({self.seconds:g}), got {self.deadline_s!r}")
         if self.start not in SEARCH_STARTS:
             raise ValueError(f"start must be one of {SEARCH_STARTS}, got {self.start!r}")
 
@@ -83,15 +90,15 @@ def program_gains(genes, reach: float) -> RightingGains:
 
 
 def start_score(robot: str, genes, reach: float, seed: int, seconds: float,
-                start: str = "random") -> tuple[bool, float]:
-    """One ``start`` (random or on its back) with the program: ``(righted, mean up-axis z over the run's
-    second half)`` (pure)."""
+                start: str = "random", deadline_s: float = RIGHTING_DEADLINE_S) -> tuple[bool, float]:
+    """One ``start`` (random or on its back) with the program: ``(righted within deadline_s, mean up-axis z
+    over the run's second half)`` (pure)."""
     conditions = Conditions(start=start, reflexes=(*DEFAULT_REFLEXES, Righting.name))
     body, cpg, _ = build(robot, scene=conditions.scene(seed))
     result = run_walk(body, cpg, conditions, seconds, seed, record=True,
                       reflex_gains={Righting.name: program_gains(genes, reach)})
     trace = result.trace
-    success = righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height)
+    success = righted(trace.time_s, trace.up_z, trace.position[:, 2], body.standing_height, deadline_s)
     return success, float(np.mean(trace.up_z[len(trace.up_z) // 2:]))
 
 
@@ -116,7 +123,8 @@ def search_righting(robot: str, settings: RightingSearch, backend, out: str | Pa
     bar = progress_bar(total=settings.generations, desc=f"righting {robot}", unit="gen")
     for generation in range(settings.generations):
         population = es.ask()
-        work = [(robot, tuple(x), reach, s, settings.seconds, settings.start) for x in population for s in seeds]
+        work = [(robot, tuple(x), reach, s, settings.seconds, settings.start, settings.deadline_s)
+                for x in population for s in seeds]
         scores = iter(backend.map(start_score, work))
         fitness = []
         for x in population:
@@ -127,6 +135,7 @@ def search_righting(robot: str, settings: RightingSearch, backend, out: str | Pa
             if not best or value > best["fitness"]:
                 best = {"robot": robot, "righting": [reach, *map(float, x)], "fitness": value,
                         "righted": successes, "starts": len(runs), "start": settings.start,
+                        "deadline_s": settings.deadline_s,
                         "start_seeds": [seeds[0], seeds[-1]]}
         es.tell(population, fitness)
         best.update(generations=generation + 1, evaluations=(generation + 1) * settings.popsize,
