@@ -122,6 +122,18 @@ def test_motors_found_by_their_joints_become_150_nm_servos(body):
     assert 0.45 < body.standing_height < 0.6
 
 
+def test_controls_are_the_targets_a_step_sets(body):
+    body.reset()
+    command = np.linspace(-1.5, 1.5, body.n_commands)  # beyond [-1, 1] at the ends: clipped as a step clips
+    targets = body.controls(command)
+    body.step(command)
+    np.testing.assert_allclose(targets, body.data.ctrl, rtol=0, atol=1e-12)
+    with pytest.raises(ValueError, match="command"):
+        body.controls(np.zeros(3))
+    with pytest.raises(ValueError, match="command"):
+        body.controls(np.full(body.n_commands, np.nan))
+
+
 @pytest.mark.parametrize(
     "kwargs",
     [

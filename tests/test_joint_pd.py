@@ -7,7 +7,7 @@ import pytest
 
 mujoco = pytest.importorskip("mujoco")
 
-from spinalcpg.bodies.joint_pd import ServoChannel, joint_actuator, make_position_servos  # noqa: E402
+from spinalcpg.bodies.joint_pd import ServoChannel, joint_actuator, make_position_servos, servo_torques  # noqa: E402
 
 #: A horizontal-axis pendulum (gravity loads the joint) driven by an unnamed motor of gear 10.
 PENDULUM_XML = """
@@ -66,6 +66,19 @@ def test_torque_limit_is_respected(model):
         mujoco.mj_step(model, data)
         peak = max(peak, abs(data.actuator_force[0]))
     assert peak == pytest.approx(5.0)
+
+
+def test_servo_torques_are_the_torques_mujoco_applies_limit_included(model):
+    ids = make_position_servos(model, [ServoChannel("swing", kp=30.0, kd=0.5)])
+    data = mujoco.MjData(model)
+    for target in (0.05, 0.9):  # within the 5 N m limit, then far beyond it
+        data.ctrl[0] = target
+        for _ in range(5):
+            mujoco.mj_step(model, data)
+        mujoco.mj_forward(model, data)  # actuator_force of this state
+        torque = servo_torques(model, ids, np.array([target]), data.qpos[:1], data.qvel[:1])
+        np.testing.assert_allclose(torque, data.actuator_force[:1], rtol=1e-9, atol=1e-12)
+    assert abs(torque[0]) == pytest.approx(5.0)
 
 
 def test_actuator_by_name_must_drive_the_joint():

@@ -389,6 +389,17 @@ class MujocoBody:
                 break
             d.qpos[2] += RAISE_STEP_M
 
+    def controls(self, command: np.ndarray) -> np.ndarray:
+        """The actuator controls ``(nu,)`` that :meth:`step` sets for ``command`` (clipped to [-1, 1];
+        each control clamped to its actuator's range, as MuJoCo does): e.g. the joint-angle targets of a
+        servo body, for a controller that runs the body in another simulator (a copy)."""
+        command = np.asarray(command, dtype=float)
+        if command.shape != (self.n_commands,) or not np.isfinite(command).all():
+            raise ValueError(f"command must be finite with shape ({self.n_commands},), got {command!r}")
+        ctrl = self._mix @ np.clip(command, -1.0, 1.0) + self._bias
+        low, high = self.model.actuator_ctrlrange.T
+        return np.where(self.model.actuator_ctrllimited.astype(bool), np.clip(ctrl, low, high), ctrl)
+
     def _ctrl_from_command(self, command: np.ndarray) -> None:
         # MuJoCo clamps ctrl to each actuator's ctrlrange itself.
         np.dot(self._mix, command, out=self._ctrl)

@@ -105,6 +105,18 @@ def make_position_servos(model: mujoco.MjModel, channels: Sequence[ServoChannel]
     return np.array(ids, dtype=int)
 
 
+def servo_torques(model: mujoco.MjModel, actuators: np.ndarray, target: np.ndarray, q: np.ndarray,
+                  qd: np.ndarray) -> np.ndarray:
+    """The torques (N m) that the servos ``actuators`` of ``model`` (made by :func:`make_position_servos`)
+    apply at joint angles ``q`` (rad) and velocities ``qd`` (rad/s) toward ``target`` (rad):
+    ``clip(kp (target - q) - kd qd, force range)``, MuJoCo's own law, for a simulator that drives the
+    same joints with plain torque motors (e.g. Gymnasium's Ant environment)."""
+    kp = model.actuator_gainprm[actuators, 0]
+    kd = -model.actuator_biasprm[actuators, 2]
+    low, high = model.actuator_forcerange[actuators].T
+    return np.clip(kp * (np.asarray(target) - q) - kd * np.asarray(qd), low, high)
+
+
 def _channel_actuator(model: mujoco.MjModel, ch: ServoChannel) -> int:
     """The checked actuator id of one channel (nothing modified)."""
     if not isinstance(ch, ServoChannel):
