@@ -99,16 +99,18 @@ ROBOTS: dict[str, Robot] = {
             # poses, refined by `spinalcpg righting --robot dm-quadruped --reach 1.67 --sigma 0.15
             # --generations 20 --popsize 12 --starts 16` (seeds 1000-1015), then, with the stand below up_z 0.8,
             # `... --sigma 0.2 --generations 30 --popsize 12 --starts 20` (seeds 1000-1019), then `... --from
-            # <that output> --sigma 0.12 --generations 30 --popsize 12 --starts 20` (the same seeds); README, "Righting"
-            righting=(1.67, 1.256,  # reach, period_s
+            # <that output> --sigma 0.12 --generations 30 --popsize 12 --starts 20` (the same seeds), then
+            # `... --sigma 0.12 --generations 30 --popsize 12 --starts 20 --deadline 2.2` from the registry's
+            # (the same seeds, righted within 2.2 s: 18 of 20); README, "Righting"
+            righting=(1.67, 1.093,  # reach, period_s
                       # back
-                      -0.73, 0.749, -0.062, -1.652, -1.289, -0.457, -1.616, -0.76, 1.442, 1.661, -0.79, 0.468,
+                      -1.231, 0.551, 0.165, -1.417, -1.627, -0.084, -1.668, -0.722, 1.533, 1.655, -1.174, 0.533,
                       # side
-                      -1.44, 1.383, -0.498, -1.42, -1.321, 1.597, -0.816, 0.623, 1.461, 1.552, -1.646, 0.684,
+                      -1.089, 0.821, -0.641, -1.203, -1.392, 1.389, -0.52, 0.415, 1.235, 1.473, -1.63, 0.943,
                       # rock
-                      -0.318, 1.489, 1.361, 0.593, -0.232, 0.429, 0.534, 0.336, -0.353, -0.492, -0.263, 0.842,
+                      -0.215, 1.525, 1.294, 0.717, -0.567, 0.626, 0.492, 0.762, 0.339, -0.158, -0.536, 0.67,
                       # rock_cos
-                      -1.013, 0.16, 1.475, -1.065, 0.251, 1.548, -0.007, -0.615, -0.582, 1.583, 0.839, 1.145),
+                      -1.122, -0.414, 1.647, -0.885, 0.02, 1.669, -0.1, -0.611, -0.824, 1.264, 0.875, 0.606),
         ),
         Robot(
             name="ant",
