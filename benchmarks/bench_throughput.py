@@ -13,6 +13,10 @@ Prints physics steps per second of each (CPU time of this process, so that other
 processes on the machine count less) and the median ratio over repeats run back to
 back. The target (issue #11) is closed loop >= 0.7 x raw.
 
+4. With reflexes, each one's call timed alone (best of 7 x 20,000 calls) on the state and
+   command the trot has after 2 s of walking, less the cost of making the step's signals:
+   the target (issue #12) is at most 5 us for them together.
+
     python benchmarks/bench_throughput.py --robot go2 --seconds 10 [--variant handtuned] [--reflexes default]
 """
 
@@ -20,15 +24,17 @@ from __future__ import annotations
 
 import argparse
 import time
+import timeit
 
 import mujoco
 import numpy as np
 
 from spinalcpg.bodies import ROBOTS, make_body
+from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.presets import default_config
 from spinalcpg.reflexes import make_reflexes
-from spinalcpg.sim.loop import ControlLoop, standard_stages
+from spinalcpg.sim.loop import ControlLoop, Signals, standard_stages
 from spinalcpg.sim.rollout import run_rollout
 
 
@@ -53,6 +59,21 @@ def raw(body, ctrls):
         for _ in range(n_sub):
             mujoco.mj_step(m, d)
     return time.process_time() - t0
+
+
+def reflex_call_us(body, cpg, reflexes, calls: int = 20_000, repeats: int = 7) -> dict[str, float]:
+    """Each reflex's call (us), alone, on the trot's state after 2 s of walking (see the module doc)."""
+    run_rollout(body, cpg, 2.0, reflexes=reflexes)
+    state, command = body.state(), cpg.compute(body.control_dt)
+
+    def signals() -> Signals:
+        return Signals(state, Drive(), None, command, command)
+
+    def best_us(fn) -> float:
+        return min(timeit.repeat(fn, number=calls, repeat=repeats)) / calls * 1e6
+
+    base = best_us(signals)
+    return {reflex.name: best_us(lambda r=reflex: r(signals())) - base for reflex in reflexes}
 
 
 def main() -> None:
@@ -86,6 +107,10 @@ def main() -> None:
     for name, seconds in (("raw mj_step", raw_s), ("closed loop", loop_s), ("full rollout", rollout_s)):
         rate = n_physics / np.array(seconds)
         print(f"  {name:<14s}{np.median(rate):>10,.0f} steps/s   ratio to raw {np.median(rate / raw_rate):.2f}")
+    if reflexes:
+        costs = reflex_call_us(body, cpg, reflexes)
+        print("  reflex calls, each alone: " + ", ".join(f"{name} {us:.2f} us" for name, us in costs.items())
+              + f"; together {sum(costs.values()):.2f} us")
 
 
 if __name__ == "__main__":
