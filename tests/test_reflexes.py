@@ -364,6 +364,24 @@ def test_a_braked_drive_turns_sway_down_in_proportion_and_a_halt_turns_it_off():
     assert np.abs(corrections[0.0]).max() == 0.0  # standing still: the reflex does not step for the robot
 
 
+def test_sway_leaves_a_righting_roll_alone_until_the_trunk_has_been_upright_a_while():
+    reflex = _sway(upright_settle_s=0.05)
+    rolling = np.array([-3.0, 0.0, 0.0])
+    answered = []
+    for up_z in (0.2, 0.9, 0.9, 0.9, 0.9, 0.9, 0.9):  # down, rolled over onto its feet, upright (steps of 10 ms)
+        signals = _signals(angular_velocity=rolling, up_z=up_z, foot_forces=np.full(4, 80.0))
+        reflex(signals)
+        answered.append(signals.command is not signals.cpg_command)
+    assert answered == [False] * 6 + [True]  # the roll's own rate is no push until 0.05 s upright have passed
+    standing = _sway()  # a walk that starts upright answers at once, and a tilt short of a fall too
+    for up_z in (1.0, 0.5):
+        pushed = _signals(angular_velocity=rolling, up_z=up_z, foot_forces=np.full(4, 80.0))
+        standing(pushed)
+        assert pushed.command is not pushed.cpg_command
+    with pytest.raises(ValueError, match="upright_up_z"):
+        SwayGains(upright_up_z=0.2)
+
+
 def test_sensory_delay_shows_the_state_of_whole_steps_ago():
     delay = SensoryDelay(0.04, 0.01)
     seen = []

@@ -54,6 +54,18 @@ trot changes into a slower one that rocks from side to side (roll rate about 4 r
 and so keeps the reflex on: a push leaves the robot walking guarded (1.67 m/s, cost of
 transport 4.4, instead of 2.56 and 0.88 on the default trot).
 
+A roll-over is no push: once the robot is down (up-axis z below ``fallen_up_z``) the reflex is off
+until it has stood upright (above ``upright_up_z``) for ``upright_settle_s``; a tilt short of a fall
+is answered as before. Measured on the Go2's random starts (sixth
+2026-12-18 session): the last roll of the righting program, at 4-5 rad/s, switched it on, and its own
+rocking (about 4.4 rad/s, every foot down) then kept it on and the trunk shaking for the rest of the
+run, so terrain caution never found the ground calm (20 s from seeds 0-2: the careful trot throughout,
+0.9-1.1 m/s); with the settle time the fast trot takes over at 5.4-6.4 s (dm_control's ``run`` reward of
+the Go2's random-start episodes 591 -> 695 of 1000, seeds 0-9, ``benchmarks/bench_judges.py``). The random
+starts righted: 49 -> 48, 49 -> 49, 48 -> 48 of 50 (seeds 0-49, 2000-2049, 3000-3049; seed 18 upright at
+1.25 s fell again at 2 s); 0.5 s of settling left the rocking latched. Turned off below 0.8 instead
+of only after a fall, it cost two runs of the fast trot on friction 1.5 (a deep stumble is a push).
+
 It needs hips that ab/adduct about the roll axis (the Go2's): on a robot without
 them (Gymnasium's Ant: no abduction; dm_control's quadruped: a yaw hinge) it does
 nothing. (Measured: there the lengths alone, triggered by those gaits' own roll
@@ -66,6 +78,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spinalcpg.bodies.falls import FALL_UP_Z, UPRIGHT_UP_Z
 from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.params import check_fields, param
 from spinalcpg.reflexes.base import HillRelief, Reflex, Walker
@@ -88,6 +101,13 @@ class SwayGains:
             (off from ``|steering|`` 0.25: a turn's roll is wanted, and the reflex would straighten it).
         hill_off_rad: sustained nose-up pitch (a climb) at which the reflex is off [rad, [0, 1.5]];
             default 0.15 (8.6 deg; whole below half of it; 0: never turned down by a climb).
+        fallen_up_z: below this up-axis z the robot is down (on its side or back) and the reflex off until
+            it has stood upright again for ``upright_settle_s`` [-, [-1, 1]]; default 0.3 (the fall threshold,
+            :data:`~spinalcpg.bodies.falls.FALL_UP_Z`).
+        upright_up_z: the up-axis z above which it stands upright again [-, [-1, 1]], > ``fallen_up_z``;
+            default 0.8 (:data:`~spinalcpg.bodies.falls.UPRIGHT_UP_Z`).
+        upright_settle_s: how long upright after being down before it answers a roll [s, [0, 10]]; default 1
+            (0.5 was too short: see the module doc).
     """
 
     trigger: float = param(1.4, "rad/s", 0.0, 10.0, "roll rate that switches it on", open_low=True)
@@ -99,9 +119,14 @@ class SwayGains:
     limit: float = param(1.0, "-", 0.0, 1.0, "largest correction")
     steering_relief: float = param(4.0, "-", 0.0, 10.0, "reflex turned down per unit |steering|")
     hill_off_rad: float = param(0.15, "rad", 0.0, 1.5, "sustained nose-up pitch that turns it off (0: never)")
+    fallen_up_z: float = param(FALL_UP_Z, "-", -1.0, 1.0, "up-axis z below which the robot is down")
+    upright_up_z: float = param(UPRIGHT_UP_Z, "-", -1.0, 1.0, "up-axis z above which it stands upright again")
+    upright_settle_s: float = param(1.0, "s", 0.0, 10.0, "time upright after being down before it answers")
 
     def __post_init__(self) -> None:
         check_fields(self)
+        if self.upright_up_z <= self.fallen_up_z:
+            raise ValueError(f"upright_up_z must be > fallen_up_z ({self.fallen_up_z}), got {self.upright_up_z!r}")
 
 
 class Sway(Reflex):
@@ -124,6 +149,8 @@ class Sway(Reflex):
     def reset(self) -> None:
         self._hill.reset()
         self.on_s = 0.0  # time left on (s)
+        self.down = False  # whether it was down and has not yet stood upright for the settle time
+        self.upright_s = 0.0  # while down: how long it has stood upright again (s)
         self.lateral_velocity = 0.0  # the odometry's last estimate (m/s, + left)
 
     def _odometry(self, state, w: float) -> float:
@@ -141,6 +168,13 @@ class Sway(Reflex):
             return
         g, s = self.gains, signals.state
         hill = self._hill(s.pitch)  # its filter follows the pitch every step
+        if s.up_z < g.fallen_up_z:
+            self.down = True
+        if self.down:  # down, or righted only just: a roll-over is no push
+            self.upright_s = self.upright_s + self.walker.dt if s.up_z >= g.upright_up_z else 0.0
+            self.down = self.upright_s < g.upright_settle_s
+            self.on_s = 0.0
+            return
         w = float(s.angular_velocity[0])
         triggered = abs(w) >= g.trigger
         if not triggered and self.on_s <= 0.0:  # off (every step on flat ground): nothing more to do
