@@ -60,8 +60,8 @@ is answered as before. Measured on the Go2's random starts (sixth
 2026-12-18 session): the last roll of the righting program, at 4-5 rad/s, switched it on, and its own
 rocking (about 4.4 rad/s, every foot down) then kept it on and the trunk shaking for the rest of the
 run, so terrain caution never found the ground calm (20 s from seeds 0-2: the careful trot throughout,
-0.9-1.1 m/s); with the settle time the fast trot takes over at 5.4-6.4 s (dm_control's ``run`` reward of
-the Go2's random-start episodes 591 -> 695 of 1000, seeds 0-9, ``benchmarks/bench_judges.py``). The random
+0.9-1.1 m/s); with the settle time the fast trot takes over at 5.4-5.6 s (dm_control's ``run`` reward of
+the Go2's random-start episodes 591 -> 661 of 1000, seeds 0-9, ``benchmarks/bench_judges.py``). The random
 starts righted: 49 -> 48, 49 -> 49, 48 -> 48 of 50 (seeds 0-49, 2000-2049, 3000-3049; seed 18 upright at
 1.25 s fell again at 2 s); 0.5 s of settling left the rocking latched. Turned off below 0.8 instead
 of only after a fall, it cost two runs of the fast trot on friction 1.5 (a deep stumble is a push).
