@@ -21,6 +21,7 @@ import time
 import numpy as np
 
 from spinalcpg.bodies import ROBOTS
+from spinalcpg.bodies.falls import RIGHTING_DEADLINE_S
 from spinalcpg.parallel import make_backend
 from spinalcpg.progress import progress_bar
 from spinalcpg.tasks.judges import EPISODE_S, GYM_ANT_ID, TASK_SPEEDS, gymnasium_ant_return, judged_walk
@@ -47,14 +48,15 @@ def main() -> None:
     print(f"dm_control quadruped Move rewards, {EPISODE_S:g} s episodes from random starts, seeds "
           f"{seeds[0]}-{seeds[-1]} ({time.time() - started:.0f} s wall)")
     heads = [f"{task} ({speed:g} m/s)" for task, speed in TASK_SPEEDS.items()]
-    print(f"{'robot':14s}" + "".join(f"{h:>26s}" for h in heads) + f"{'forward m/s':>14s}{'righted by 3 s':>16s}")
+    righted_head = f"righted by {RIGHTING_DEADLINE_S:g} s"
+    print(f"{'robot':14s}" + "".join(f"{h:>26s}" for h in heads) + f"{'forward m/s':>14s}{righted_head:>16s}")
     for robot in args.robots:
         rows = [r for (name, _), r in zip(work, results, strict=True) if name == robot]
         cells = []
         for task in TASK_SPEEDS:
             values = np.array([r[task] for r in rows])
             cells.append(f"{values.mean():7.1f} +- {values.std():5.1f} (min {values.min():5.1f})")
-        righted = sum(r["righted_s"] is not None and r["righted_s"] <= 3.0 for r in rows)
+        righted = sum(r["righted_s"] is not None and r["righted_s"] <= RIGHTING_DEADLINE_S for r in rows)
         forward = np.mean([r["mean_forward_mps"] for r in rows])
         print(f"{robot:14s}" + "".join(f"{c:>26s}" for c in cells) + f"{forward:14.2f}{f'{righted}/{len(rows)}':>16s}")
     print(f"\nGymnasium {GYM_ANT_ID} (its own env, model, reward and 1000-step episodes), seeds {seeds[0]}-{seeds[-1]}")

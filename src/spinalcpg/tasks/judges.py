@@ -39,6 +39,7 @@ import mujoco
 import numpy as np
 from dm_control.utils import rewards
 
+from spinalcpg.bodies.falls import UPRIGHT_UP_Z
 from spinalcpg.bodies.joint_pd import servo_torques
 from spinalcpg.presets import build, careful_config
 from spinalcpg.reflexes import DEFAULT_REFLEXES
@@ -83,7 +84,7 @@ def episode_return(rewards_per_step: np.ndarray) -> float:
 def judged_walk(robot: str, seed: int, seconds: float = EPISODE_S) -> dict:
     """One episode of ``robot`` from the tasks' random start: ``{"walk": return, "run": return,
     "mean_forward_mps", "righted_s"}`` (pure, for backends). ``righted_s``: when up-axis z first
-    passed 0.8 (s), None if never."""
+    passed :data:`~spinalcpg.bodies.falls.UPRIGHT_UP_Z` (s), None if never."""
     conditions = replace(Conditions(start="random"), reflexes=DEFAULT_REFLEXES)
     body, cpg, _ = walker_for(robot, conditions, seed)
     forward = _forward_velocity(body)
@@ -95,10 +96,10 @@ def judged_walk(robot: str, seed: int, seconds: float = EPISODE_S) -> dict:
 
     run_walk(body, cpg, conditions, seconds, seed, stop_on_fall=False, careful=careful_config(robot), on_step=record)
     up_z, speed = np.array(up_z), np.array(speed)
-    upright = np.flatnonzero(up_z > 0.8)
+    upright = np.flatnonzero(up_z > UPRIGHT_UP_Z)  # entry k: after control step k + 1
     out = {task: episode_return(move_rewards(up_z, speed, v)) for task, v in TASK_SPEEDS.items()}
     out.update(mean_forward_mps=float(speed.mean()),
-               righted_s=float(upright[0] * body.control_dt) if upright.size else None)
+               righted_s=float((upright[0] + 1) * body.control_dt) if upright.size else None)
     return out
 
 
