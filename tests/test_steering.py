@@ -17,7 +17,8 @@ from spinalcpg.brainstem.heading import (  # noqa: E402
 )
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG  # noqa: E402
-from spinalcpg.presets import default_config  # noqa: E402
+from spinalcpg.presets import build, default_config  # noqa: E402
+from spinalcpg.reflexes import make_reflexes  # noqa: E402
 from spinalcpg.sim.rollout import run_rollout  # noqa: E402
 
 #: Stride period of the shipped Go2 trot (s); heading is averaged over whole strides.
@@ -64,6 +65,16 @@ def test_go2_yaw_rate_is_monotonic_and_fast_enough(go2, go2_trot):
     assert all(np.diff(rates) < 0), rates
     assert abs(rates[2]) < 3.0
     assert rates[3] <= -30.0 and rates[1] >= 30.0  # the target at |steering| = 0.5
+
+
+@pytest.mark.parametrize("steering", [-0.5, 1.0])
+def test_the_shipped_go2_walk_holds_a_hard_turn_with_its_reflexes_without_a_fall(steering):
+    body, cpg, _ = build("go2", "walk")
+    result = run_rollout(body, cpg, 8.0, 0, descending=Drive(steering=steering), perturbation=0.5,
+                         reflexes=make_reflexes("default", body, cpg), record=True)
+    yaw_rate, speed = steady_turn(result.trace, settle_s=2.0)
+    assert result.falls == 0
+    assert -yaw_rate * np.sign(steering) > 10.0 and speed > 0.3  # deg/s: + steering turns right (yaw rate < 0)
 
 
 def _state(yaw=0.0, yaw_rate=0.0, time=0.0):
