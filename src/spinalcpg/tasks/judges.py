@@ -40,7 +40,7 @@ import numpy as np
 from dm_control.utils import rewards
 
 from spinalcpg.bodies.falls import UPRIGHT_UP_Z
-from spinalcpg.bodies.joint_pd import servo_torques
+from spinalcpg.bodies.joint_pd import joint_actuator, servo_torques
 from spinalcpg.presets import build, careful_config
 from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.sim.conditions import Conditions, run_walk
@@ -152,16 +152,16 @@ def gymnasium_ant_return(seed: int, policy: str = "cpg") -> dict:
 
 def _matched_servos(ours: mujoco.MjModel, theirs: mujoco.MjModel):
     """Our servo actuators and, in ``theirs``, the actuator, qpos and dof address of the joint of the same name
-    as each one's; ValueError naming a joint that ``theirs`` lacks or drives with no actuator, or with two."""
+    as each one's; ValueError naming a joint that ``theirs`` lacks, or drives with no actuator or with two
+    (:func:`~spinalcpg.bodies.joint_pd.joint_actuator`)."""
     servos = np.flatnonzero(ours.actuator_biastype == mujoco.mjtBias.mjBIAS_AFFINE)
     joints = [mujoco.mj_id2name(ours, mujoco.mjtObj.mjOBJ_JOINT, ours.actuator_trnid[a, 0]) for a in servos]
     actuators, qpos, qvel = [], [], []
     for name in joints:
         joint = mujoco.mj_name2id(theirs, mujoco.mjtObj.mjOBJ_JOINT, name)
-        driving = np.flatnonzero(theirs.actuator_trnid[:, 0] == joint)
-        if joint < 0 or driving.size != 1:
-            raise ValueError(f"joint {name!r}: not driven by one actuator in the environment's model")
-        actuators.append(int(driving[0]))
+        if joint < 0:
+            raise ValueError(f"joint {name!r} is not in the environment's model")
+        actuators.append(joint_actuator(theirs, joint))
         qpos.append(theirs.jnt_qposadr[joint])
         qvel.append(theirs.jnt_dofadr[joint])
     return servos, np.array(actuators), np.array(qpos), np.array(qvel)
