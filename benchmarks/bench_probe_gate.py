@@ -6,15 +6,22 @@ the figures it checks:
 
 * ``zero``, ``random`` (50k steps): w >= 0.85 throughout, 0 falls;
 * ``cpg-copy`` (20k steps): w at its floor (within 0.005 of 0.4) by the end, 0 falls;
-* ``gait`` (50k steps; the actor a second CPG running the evolved trot ``go2_trot.json``):
-  w <= 0.45 with the probe gate, while the agreement rule keeps w >= 0.85 (both are run);
+* ``gait`` (50k steps; the actor a second CPG running the evolved trot ``go2_trot.json`` at its
+  own rhythm, 4.4 Hz against the CPG's 3.5): w <= 0.45 with the probe gate, while the agreement
+  rule keeps w >= 0.85 (both are run);
 * ``snn`` (150k steps): w <= 0.45, >= 90 % of the CPG-only speed over the last 50k steps, 0 falls;
 * every case: no fall in a probe or its recovery.
 
 Prints one line per run and the verdict per case; writes OUT_CASE.json (every run, with
 its curve data) and the curves of every run as docs-style PNG ``OUT_CASE.png``.
 
+``--blend-sweep`` measures instead what the probes see: the gait actor at fixed blend weights
+(12 s, seed 0 and on) with the CPG's rhythm follower (:mod:`spinalcpg.gating.follow`) at each of
+``--follow-gains``: forward speed, falls, and how well the two rhythms lock (the mean resultant
+length R of their phase difference over the last half, 1 = locked, about 0 = beating).
+
     python benchmarks/bench_probe_gate.py --case zero --seeds 0 1 2 --out docs/images/probe
+    python benchmarks/bench_probe_gate.py --blend-sweep --follow-gains 0 20 40 --seeds 0 1
 """
 
 from __future__ import annotations
@@ -25,9 +32,16 @@ from importlib import resources
 import numpy as np
 
 from spinalcpg.atomic import save_figure
+from spinalcpg.brainstem.heading import HeadingController
 from spinalcpg.cli.common import write_json
-from spinalcpg.learning.run import GAIT_PREFIX, run_learning
-from spinalcpg.presets import maneuvering_variant
+from spinalcpg.gating.actor_gate import GatedMotor
+from spinalcpg.gating.follow import RhythmFollower
+from spinalcpg.gating.gate import CompetenceGate
+from spinalcpg.gating.probe import ProbeConfig
+from spinalcpg.learning.run import GAIT_PREFIX, make_actor, run_learning
+from spinalcpg.parallel import make_backend
+from spinalcpg.presets import build, maneuvering_variant
+from spinalcpg.sim.rollout import run_rollout
 
 GAIT_ACTOR = GAIT_PREFIX + str(resources.files("spinalcpg.presets") / "data" / "go2_trot.json")
 #: case -> (actor, steps, gates)
@@ -42,6 +56,9 @@ UNEARNED_WEIGHT = 0.85
 TAKEN_OVER_WEIGHT = 0.45
 FLOOR_TOLERANCE = 0.005
 MIN_SPEED_FRACTION = 0.9
+#: The blend sweep's fixed CPG weights and its rollouts' length (s).
+SWEEP_WEIGHTS = (0.9, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)
+SWEEP_SECONDS = 12.0
 
 
 def verdict(case: str, gate: str, r) -> tuple[bool, str]:
@@ -68,6 +85,13 @@ def verdict(case: str, gate: str, r) -> tuple[bool, str]:
             f"({r.failed_probes} ended by the guard), trips {r.trips}, probe falls {r.probe_falls}, "
             f"wall {r.wall_s:.0f} s  [{want}: {'PASS' if ok else 'FAIL'}]")
     return ok, line
+
+
+def learning_cell(actor: str, steps: int, seed: int, gate: str, variant: str | None, progress: bool):
+    """One learning run (for the backend's workers), without its last rollout's trace."""
+    r = run_learning("go2", actor, steps, seed, gate=gate, variant=variant, progress=progress)
+    r.last_rollout = None
+    return r
 
 
 def plot_runs(runs, path: str, title: str) -> None:
@@ -105,28 +129,95 @@ def plot_runs(runs, path: str, title: str) -> None:
     plt.close(fig)
 
 
+class FixedBlend:
+    """A gate that holds the CPG's blend weight at ``weight`` and follows the command sent with
+    ``follower``; records the phase difference of the actor's rhythm from the CPG's each step."""
+
+    target_speed_mps = 1.0
+    competence = 0.0
+
+    def __init__(self, weight: float, follower: RhythmFollower, actor) -> None:
+        self.blend_weight = self.cpg_weight = weight
+        self.follower, self.actor, self.falls = follower, actor, 0
+        self.gaps: list[float] = []
+
+    def restart(self) -> None:
+        self.follower.reset()
+
+    def fall(self) -> None:
+        self.falls += 1
+
+    def step(self, state, speed, cpg_command, actor_command):
+        return CompetenceGate.blend(cpg_command, actor_command, self.blend_weight)
+
+    def follow(self, cpg, cpg_command, motor_command) -> float:
+        shift = self.follower(cpg, cpg_command, motor_command)
+        self.gaps.append(float(self.actor.cpg.phases[0] - cpg.phases[0]))
+        return shift
+
+
+def sweep_cell(weight: float, gain: float, seed: int, variant: str | None) -> tuple:
+    """(weight, gain, seed, speed m/s, falls, lock R) of the gait actor at a fixed blend weight."""
+    body, cpg, _ = build("go2", None, None, variant)
+    actor = make_actor(GAIT_ACTOR, body.n_commands, body.control_dt, seed, body)
+    gate = FixedBlend(weight, RhythmFollower(body.control_dt, gain, ProbeConfig().follow_tau_s), actor)
+    motor = GatedMotor(actor, cpg, body, gate, learn=False)
+    r = run_rollout(body, cpg, SWEEP_SECONDS, seed, motor=motor, descending=HeadingController(), perturbation=0.5)
+    late = np.array(gate.gaps[len(gate.gaps) // 2:])
+    return weight, gain, seed, r.mean_forward_speed_mps, r.falls, float(abs(np.exp(1j * late).mean()))
+
+
+def blend_sweep(gains, seeds, variant, backend) -> None:
+    cells = [(w, g, s, variant) for g in gains for w in SWEEP_WEIGHTS for s in seeds]
+    rows = backend.map(sweep_cell, cells)
+    print(f"the evolved trot as the actor at fixed CPG weights, {SWEEP_SECONDS:g} s, seeds "
+          f"{', '.join(map(str, seeds))}: mean speed (m/s), falls, lock R (mean over the seeds)")
+    print(f"{'follow gain':>11s} " + " ".join(f"{'w ' + format(w, '.1f'):>17s}" for w in SWEEP_WEIGHTS))
+    for g in gains:
+        cells_g = []
+        for w in SWEEP_WEIGHTS:
+            mine = [r for r in rows if r[0] == w and r[1] == g]
+            cells_g.append(f"{np.mean([r[3] for r in mine]):5.2f} {sum(r[4] for r in mine):2d}f "
+                           f"R {np.mean([r[5] for r in mine]):4.2f}")
+        print(f"{g:>11g} " + " ".join(f"{c:>17s}" for c in cells_g))
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    p.add_argument("--case", required=True, choices=sorted(CASES))
+    p.add_argument("--case", choices=sorted(CASES), help="the case to run (or --blend-sweep)")
+    p.add_argument("--blend-sweep", action="store_true", help="the gait actor at fixed blend weights instead")
+    p.add_argument("--follow-gains", type=float, nargs="+", default=[0.0, ProbeConfig().follow_gain],
+                   help="the follower gains of the blend sweep (1/s; default 0 and the probe gate's)")
+    p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--steps", type=int, default=None, help="override the case's steps")
     p.add_argument("--out", default="probe", help="output prefix: OUT_CASE.png and OUT_CASE.json")
     p.add_argument("--default-config", action="store_true",
                    help="the CPG runs the default (evolved) trot instead of the hand-tuned one learn runs")
     args = p.parse_args()
-    actor, steps, gates = CASES[args.case]
-    steps = args.steps or steps
+    if (args.case is None) == (not args.blend_sweep):
+        p.error("give one of --case or --blend-sweep")
     variant = None if args.default_config else maneuvering_variant("go2")
+    backend = make_backend("local", args.workers)
+    try:
+        if args.blend_sweep:
+            blend_sweep(args.follow_gains, args.seeds, variant, backend)
+            return 0
+        actor, steps, gates = CASES[args.case]
+        steps = args.steps or steps
+        cells = [(gate, seed) for gate in gates for seed in args.seeds]
+        serial = backend.workers == 1  # a progress bar per run where they run here
+        results = backend.map(learning_cell, [(actor, steps, seed, gate, variant, serial) for gate, seed in cells])
+    finally:
+        backend.close()
     trot = "evolved" if variant is None else "hand-tuned"
     runs, lines, passed = [], [], True
-    for gate in gates:
-        for seed in args.seeds:
-            r = run_learning("go2", actor, steps, seed, gate=gate, variant=variant)
-            ok, line = verdict(args.case, gate, r)
-            print(line, flush=True)
-            runs.append((gate, r))
-            lines.append(line)
-            passed &= ok
+    for (gate, _), r in zip(cells, results, strict=True):
+        ok, line = verdict(args.case, gate, r)
+        print(line, flush=True)
+        runs.append((gate, r))
+        lines.append(line)
+        passed &= ok
     name = "the evolved trot (go2_trot.json) as the actor" if args.case == "gait" else f"{args.case} actor"
     plot_runs(runs, f"{args.out}_{args.case}.png",
               f"Go2, {trot} trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")

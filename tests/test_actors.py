@@ -120,26 +120,29 @@ def test_spiking_actor_learns_the_walking_command(go2):
     assert last > 0.5 and last - first > 0.25, (first, last)
 
 
-def test_a_gait_actor_keeps_its_lag_and_the_agreement_rule_scores_it_zero(go2):
-    """The evolved trot as the actor, a quarter cycle behind the CPG's rhythm (no physics)."""
-    from spinalcpg.conventions import TWO_PI, wrap_angle
-    from spinalcpg.learning.run import GAIT_LAG, make_actor
+def test_a_gait_actor_walks_its_own_rhythm_and_the_agreement_rule_scores_it_zero(go2):
+    """The evolved trot as the actor, behind the hand-tuned CPG at w 0.9 (no physics)."""
+    from spinalcpg.conventions import wrap_angle
+    from spinalcpg.learning.run import make_actor
 
     body, cpg, _ = build("go2", None, None, "handtuned")  # joint scale 0.6 rad; the evolved trot's 0.436
     actor = make_actor("gait:src/spinalcpg/presets/data/go2_trot.json", 12, body.control_dt, body=body)
     assert actor.command_scale[[0, 1, 2]] == pytest.approx([1.0, 0.7264, 0.7302], abs=1e-4)
+    assert actor.cpg.config.frequency > 1.2 * cpg.config.frequency  # a faster gait
     state = body.reset()
     cpg.reset()
     estimator = CompetenceEstimator(TARGET_SPEED, body.control_dt)
+    turns = np.zeros(2)
     for _ in range(1000):
+        before = np.array([actor.cpg.phases[0], cpg.phases[0]])
         command = cpg.step(body.control_dt)
         a = actor.act(ActorObservation(state, cpg.phases, command, 0.9, body.standing_height, 0.0))
         assert a.shape == (12,) and np.all(np.isfinite(a)) and np.all(np.abs(a) <= 1.0)
         estimator.update(a, 0.9 * command + 0.1 * a, 1.5, 1.0)
-    assert abs(wrap_angle(actor.cpg.phases[0] - (cpg.phases[0] - TWO_PI * GAIT_LAG))) < 1e-6
-    assert estimator.competence == 0.0 and max(estimator.last_window[0], 0.0) < 0.1
-    with pytest.raises(ValueError, match="lag"):
-        type(actor)(actor.cpg, body.control_dt, lag=1.0)
+        turns += wrap_angle(np.array([actor.cpg.phases[0], cpg.phases[0]]) - before) / (2 * np.pi)
+    seconds = 1000 * body.control_dt
+    assert turns / seconds == pytest.approx([actor.cpg.config.frequency, cpg.config.frequency], rel=0.02)
+    assert estimator.competence == 0.0
     with pytest.raises(ValueError, match="actor"):
         make_actor("gait:", 12, body.control_dt, body=body)
 

@@ -80,6 +80,7 @@ def test_go2_env_info_shows_the_probe_and_the_agreement_rule_is_there_by_name():
         _, _, terminated, _, info = env.step(np.zeros(12, dtype=np.float32))
         assert not terminated
         seen.append((info["probe"]["phase"], info["blend_weight"], info["cpg_weight"]))
+        assert abs(info["probe"]["follow_shift"]) < 1e-9  # a command that only scales the CPG's moves no rhythm
     assert {"wait", "in", "hold"} <= {phase for phase, _, _ in seen}
     assert min(b for _, b, _ in seen) == pytest.approx(0.5) and min(w for _, _, w in seen) == pytest.approx(0.9)
     assert info["probe"]["probes"] == 1 and info["probe"]["last_score"] == 0.0 and info["competence"] == 0.0

@@ -1,5 +1,7 @@
 """The probe gate: the guard, the bounds of a probe, and who earns competence (a toy plant, no physics)."""
 
+import dataclasses
+
 import numpy as np
 import pytest
 
@@ -142,7 +144,7 @@ def test_probes_are_bounded_in_length_and_depth():
 def test_probes_grow_deeper_while_safe_and_retreat_after_a_danger_trip():
     """Depth follows the probes' safety, not their score: an actor that earns nothing is still lent
     deeper control while the guard finds no danger, and a tilt makes the next probe shallower."""
-    gate = _fast_gate()
+    gate = _fast_gate(dataclasses.replace(FAST, min_weight=0.3))  # room below the retreat's depth
     log = _walk(gate, 0.0, 12.0)
     assert gate.competence == 0.0 and gate.boldness == 1.0
     assert min(row[0] for row in log) == pytest.approx(gate.config.min_weight)
@@ -158,14 +160,14 @@ def test_probes_grow_deeper_while_safe_and_retreat_after_a_danger_trip():
 
 
 def test_an_actor_that_walks_only_when_it_holds_most_control_earns_it():
-    """Its probes at 0.5 are slow; it walks at the CPG's speed only at blend weights <= 0.35. Deeper
+    """Its probes at 0.5 are slow; it walks at the CPG's speed only at blend weights <= 0.45. Deeper
     probes find that, so it earns competence (depth by competence alone never went deeper than 0.5)."""
     gate = _fast_gate()
     rng = np.random.default_rng(0)
     cpg = np.sin(np.arange(12))
     b = gate.blend_weight
     for k in range(int(60.0 / DT)):
-        speed = V_CPG * (b if b > 0.35 else 1.1) * (0.3 if 0.35 < b < 0.8 else 1.0)
+        speed = V_CPG * (b if b > 0.45 else 1.1) * (0.3 if 0.45 < b < 0.8 else 1.0)
         gate.step(_state(k * DT), speed, cpg, rng.normal(0, 1e-3, 12))
         b = gate.blend_weight
     assert gate.competence > 0.5 and gate.cpg_weight < 0.7

@@ -408,6 +408,10 @@ class SpinalCPG:
         """The one entry point (see :meth:`BatchedSpinalCPG.step`); shape ``(n_actuators,)``."""
         return self.batch.step(dt, drive, feedback, tendons)[0]
 
+    def shift_phases(self, shift) -> None:
+        """Add ``shift`` (rad, shape ``(4,)``, finite; + advances a leg) to the leg phases now."""
+        self.batch.shift_phases(shift)
+
     def get_cpg_weight(self) -> float:
         return self.batch.get_cpg_weight()
 

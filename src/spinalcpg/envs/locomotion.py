@@ -159,7 +159,7 @@ class SpinalCPGEnv(gym.Env):
             reference_speed_mps = target_speed_mps / TARGET_SPEED_FRACTION
         self.gate = make_gate(gate, reference_speed_mps, self.body)
         self.target_speed_mps = self.gate.target_speed_mps
-        self._action_gate = ActionGate(self.gate)
+        self._action_gate = ActionGate(self.gate, self.cpg)
         self._brainstem = _Brainstem()
         stages = standard_stages(self.body, self.cpg, self._brainstem, reflexes)
         self.loop = ControlLoop(self.body, [*stages, self._action_gate])

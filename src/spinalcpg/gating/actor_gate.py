@@ -3,10 +3,11 @@
 :class:`ActorGate` holds the actor's competence by the agreement rule
 (:mod:`spinalcpg.gating.competence`) and the CPG weight, and blends one actor
 command with the CPG's; :class:`~spinalcpg.gating.probe.ProbeGate` does the same
-with competence earned in guarded probes. Both have ``step``, ``restart`` (the body
-was reset), ``fall``, ``reset`` (a new actor's life), ``info``, ``cpg_weight`` (the
-gate's w), ``blend_weight`` (the CPG's weight in this step's blend) and ``history``;
-the Gymnasium environments use them directly.
+with competence earned in guarded probes. Both have ``step``, ``follow`` (after a step:
+the probe gate shifts the CPG's rhythm toward the command sent, :mod:`spinalcpg.gating.follow`;
+the agreement rule does nothing), ``restart`` (the body was reset), ``fall``, ``reset`` (a new
+actor's life), ``info``, ``cpg_weight`` (the gate's w), ``blend_weight`` (the CPG's weight in
+this step's blend) and ``history``; the Gymnasium environments use them directly.
 :class:`GatedMotor` adds the actor itself: ``motor(state, cpg_command) ->
 command`` for :func:`spinalcpg.sim.rollout.run_rollout`, with a
 ``cpg_weight`` attribute the rollout records.
@@ -99,6 +100,10 @@ class ActorGate:
 
     def restart(self) -> None:
         """The body was reset: nothing to do (competence and w carry over)."""
+
+    def follow(self, cpg: SpinalCPG, cpg_command: np.ndarray, motor_command: np.ndarray) -> float:
+        """Nothing: this rule leaves the CPG's rhythm alone (returns 0 rad)."""
+        return 0.0
 
     def info(self) -> dict:
         """The gate's state, for the Gymnasium environments' ``info``."""
@@ -195,6 +200,7 @@ class GatedMotor:
         action = check_command(self.actor.act(obs), self.actor.n_commands)
         speed = forward_speed(state, self._start_yaw)
         motor = self.gate.step(state, speed, cpg_command, action)
+        self.gate.follow(self.cpg, cpg_command, motor)
         if self.learn:
             self.actor.learn(walking_reward(speed, state.up_z, self.target_speed), motor)
         return motor
@@ -210,12 +216,14 @@ class ActionGate:
 
     Args:
         gate: the actor's competence and gate (an :class:`ActorGate` or a ``ProbeGate``).
+        cpg: the loop's CPG, whose rhythm the gate may shift toward the command sent
+            (``gate.follow``).
     """
 
     acts = True
 
-    def __init__(self, gate) -> None:
-        self.gate = gate
+    def __init__(self, gate, cpg: SpinalCPG) -> None:
+        self.gate, self.cpg = gate, cpg
         self.reset()
 
     def reset(self) -> None:
@@ -236,3 +244,4 @@ class ActionGate:
             self.start_yaw = state.yaw
         speed = forward_speed(state, self.start_yaw)
         signals.command = self.motor = self.gate.step(state, speed, signals.cpg_command, self.action)
+        self.gate.follow(self.cpg, signals.cpg_command, self.motor)

@@ -18,10 +18,11 @@ stay safe: ``boldness`` (0 for a new actor) gains ``bold_step`` with every probe
 without a tilt, sink or spin trip, whatever it scored, and loses ``bold_cost`` with every such
 trip. Depth cannot follow competence alone: an actor that walks well only while it holds most
 of the control would score nothing in shallow probes and never be probed deeper (the probe
-gate's test plant has one). Probes are bounded by ``min_weight`` <= ``w_probe`` < ``w`` and
+gate's test plant has one). Probes are bounded by ``min_weight`` <= ``w_probe`` <= ``w`` and
 ``2 ramp_s + hold_end_s`` seconds. With the defaults the first probe goes from
-0.9 to 0.5 for 1 s, each safe one 0.05 deeper, the fifth to ``min_weight`` 0.3; at competence 1,
-from 0.4 to 0.3 for 3 s.
+0.9 to 0.5 for 1 s, each safe one 0.05 deeper, the third to ``min_weight`` 0.4, the gate's floor:
+a probe tests no weight the gate would hand over; at the floor a probe scores the actor
+at the weight it holds, for 3 s at competence 1.
 
 **The guard** (:mod:`spinalcpg.gating.guard`) watches every state while the actor
 holds part of the control: tilt, sink and spin in probes and between them, slow while
@@ -29,10 +30,15 @@ a probe ramps in and holds. A tilt, sink or spin trip sets the blend weight to 1
 CPG alone, from the same control step, holds it ``recovery_s`` and ramps back to ``w``
 in ``ramp_s``. A slow trip is no danger: the probe ends at once and its blend weight
 ramps back up to ``w`` from the next step, in ``ramp_s`` (a jump to the CPG alone from
-an actor out of step with it is what threw the trunk: on the Go2 the evolved trot a
-quarter cycle behind the hand-tuned one fell 0.7 s after such a jump, 3-4 times in 50k
-steps). A trip ramping in or holding fails the probe (score 0); one between probes
+an actor out of step with it is what threw the trunk: on the Go2 the evolved trot held a
+quarter cycle behind the hand-tuned one, before the follower below, fell 0.7 s after such a
+jump, 3-4 times in 50k steps). A trip ramping in or holding fails the probe (score 0); one between probes
 scores 0 too; one while the probe ramps out (already scored) only hands control back.
+
+**The follower** (:mod:`spinalcpg.gating.follow`): after every step the gate shifts the CPG's
+phases toward the rhythm of the command sent, in proportion to the control the actor holds
+(``follow_gain``), so an actor with a rhythm of its own (a faster gait) walks in step with the
+CPG in a probe, and control comes back to a CPG already in step with the legs.
 
 **Competence** is the actor's score in its probes, against the CPG's own
 forward speed on the same robot, seed and heading control (``reference_speed_mps``,
@@ -57,8 +63,10 @@ from dataclasses import dataclass
 import numpy as np
 
 from spinalcpg.bodies.base import BodyState
+from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.gating.actor_gate import TARGET_SPEED_FRACTION, WindowRecord
 from spinalcpg.gating.competence import CompetenceEstimator, RateLimitedGate, upright_score
+from spinalcpg.gating.follow import RhythmFollower
 from spinalcpg.gating.guard import GuardThresholds, ProbeGuard
 from spinalcpg.params import check_fields, param
 
@@ -83,12 +91,14 @@ class ProbeConfig:
             past it and fell in the recovery, seed 3).
         settle_s: start of the hold that is not scored [s, [0, hold_start_s)]; default 0.3.
         depth_start: how far below w a probe goes at boldness 0 [-, (0, 1]]; default 0.4.
-        depth_end: the same at boldness 1 [-, [depth_start, 1]]; default 0.6 (from w 0.9 to min_weight).
-        min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.3 (an actor
-            a quarter cycle out of step with the CPG, the evolved trot on the hand-tuned one, fell after
-            probes at 0.1 and 0.2 on the Go2, in the ramps back and in the recovery from a trip, and fell
-            as often with the guard off: it walks at 2.2 m/s at blend weight 0.1, but the way back
-            through the blend throws it).
+        depth_end: the same at boldness 1 [-, [depth_start, 1]]; default 0.6 (from w 0.9 past
+            min_weight, which bounds it).
+        min_weight: the lowest blend weight of the CPG in a probe [-, [0, 1]]; default 0.4, the
+            floor of the default :class:`~spinalcpg.gating.gate.CompetenceGate` (deeper probes score
+            a share of control the gate never hands over: the spiking actor walks at 92 % of the
+            CPG's speed at 0.4-0.45 and 78 % at 0.3, and probes at 0.3 held its w at 0.57-0.65;
+            an actor a quarter cycle out of step with the CPG, before the follower, fell after
+            probes at 0.1 and 0.2 on the Go2, in the ramps back).
         bold_step: boldness gained per probe ended without a tilt, sink or spin trip [-, [0, 1]];
             default 0.25.
         bold_cost: boldness lost per tilt, sink or spin trip, in a probe or between them [-, [0, 1]];
@@ -97,7 +107,15 @@ class ProbeConfig:
         competence_rate: share of a probe's score taken into competence [-, (0, 1]]; default 0.25.
         fall_cost: competence lost per fall [-, [0, 1]]; default 0.3.
         speed_zero: speed / CPG speed that scores 0 [-, [0, 1)]; default 0.6.
-        speed_full: speed / CPG speed that scores fully [-, (speed_zero, 2]]; default 1.0.
+        speed_full: speed / CPG speed that scores fully [-, (speed_zero, 2]]; default 0.9 (the
+            share of the CPG's speed asked of an actor that takes over, issue #14).
+        follow_gain: how fast the CPG follows the rhythm of the command sent
+            (:mod:`spinalcpg.gating.follow`) [1/s, [0, 1000]]; default 40 (0: off; the evolved Go2
+            trot as the actor, 0.9 Hz faster than the hand-tuned CPG, locks from blend weight 0.7
+            down and walks 1.5-2.3 m/s from 0.7 to 0.4; at 20 only from 0.4, and at 0.5-0.7 the
+            two beat at 0.4-0.6 m/s: ``bench_probe_gate.py --blend-sweep``).
+        follow_tau_s: time constant of the follower's detector [s, (0, 10]]; default 0.2 (about
+            a stride of the Go2 trots; instantaneous, tau 0, the lock came and went).
     """
 
     interval_s: float = param(4.0, "s", 0.1, 1e4, "time at w between probes")
@@ -107,14 +125,16 @@ class ProbeConfig:
     settle_s: float = param(0.3, "s", 0.0, 60.0, "unscored start of the hold")
     depth_start: float = param(0.4, "-", 0.0, 1.0, "probe depth below w at boldness 0", open_low=True)
     depth_end: float = param(0.6, "-", 0.0, 1.0, "probe depth below w at boldness 1", open_low=True)
-    min_weight: float = param(0.3, "-", 0.0, 1.0, "lowest CPG weight in a probe")
+    min_weight: float = param(0.4, "-", 0.0, 1.0, "lowest CPG weight in a probe")
     bold_step: float = param(0.25, "-", 0.0, 1.0, "boldness gained per probe without a danger trip")
     bold_cost: float = param(0.5, "-", 0.0, 1.0, "boldness lost per tilt, sink or spin trip")
     recovery_s: float = param(1.0, "s", 0.0, 60.0, "CPG alone after a trip")
     competence_rate: float = param(0.25, "-", 0.0, 1.0, "share of a probe's score taken", open_low=True)
     fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
     speed_zero: float = param(0.6, "-", 0.0, 1.0, "speed fraction scoring 0")
-    speed_full: float = param(1.0, "-", 0.0, 2.0, "speed fraction scoring 1", open_low=True)
+    speed_full: float = param(0.9, "-", 0.0, 2.0, "speed fraction scoring 1", open_low=True)
+    follow_gain: float = param(40.0, "1/s", 0.0, 1000.0, "how fast the CPG follows the command sent")
+    follow_tau_s: float = param(0.2, "s", 0.0, 10.0, "follower's detector time constant", open_low=True)
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -184,6 +204,7 @@ class ProbeGate:
         self._ramp = _steps(config.ramp_s, control_dt)
         self._settle = _steps(config.settle_s, control_dt)
         self._recovery = _steps(config.recovery_s, control_dt)
+        self.follower = RhythmFollower(control_dt, config.follow_gain, config.follow_tau_s)
         self.history: list[WindowRecord] = []
         self.reset()
 
@@ -211,8 +232,9 @@ class ProbeGate:
         self.restart()
 
     def restart(self) -> None:
-        """The body was reset: the guard re-arms and the next probe waits ``interval_s``."""
+        """The body was reset: the guard re-arms, the follower forgets, the next probe waits ``interval_s``."""
         self.guard.reset()
+        self.follower.reset()
         self._enter("wait")
         self.blend_weight = self.gate.weight
 
@@ -331,6 +353,11 @@ class ProbeGate:
             self._window_min = 1.0
         return motor
 
+    def follow(self, cpg: SpinalCPG, cpg_command: np.ndarray, motor_command: np.ndarray) -> float:
+        """After :meth:`step`: shift ``cpg``'s phases toward the rhythm of the command sent
+        (:class:`~spinalcpg.gating.follow.RhythmFollower`); returns the shift (rad)."""
+        return self.follower(cpg, cpg_command, motor_command)
+
     def info(self) -> dict:
         """The gate's state, for the Gymnasium environments' ``info``."""
         return {"gate": "probe", "competence": self.competence, "cpg_weight": self.cpg_weight,
@@ -339,4 +366,4 @@ class ProbeGate:
                           "weight": self.probe_weight if self.phase in PROBING else None, "probes": self.probes,
                           "failed": self.failed, "trips": self.trips,
                           "last_trip": self.last_trip, "last_score": self.last_score,
-                          "probe_falls": self.probe_falls}}
+                          "probe_falls": self.probe_falls, "follow_shift": self.follower.last_shift}}

@@ -53,8 +53,6 @@ from spinalcpg.sim.rollout import run_rollout
 ACTORS: tuple[str, ...] = ("snn", "zero", "random", "cpg-copy")
 #: ``"gait:FILE"``: a second CPG running the config in FILE as the actor.
 GAIT_PREFIX = "gait:"
-#: Its rhythm: entrained this fraction of a cycle behind the CPG's (see :mod:`spinalcpg.actors.gait`).
-GAIT_LAG = 0.25
 #: The final span the figures cover, at most (control steps).
 FINAL_STEPS = 50_000
 #: Windows (1 s) in the curve's trailing speed mean.
@@ -85,8 +83,7 @@ def make_actor(name: str, n_commands: int, control_dt: float, seed: int = 0, bod
 
 def gait_actor(path: str, body: MujocoBody) -> GaitActor:
     """A :class:`GaitActor` running the config file at ``path`` on ``body``, steered by a
-    heading controller of its own, entrained :data:`GAIT_LAG` of a cycle behind the CPG's
-    rhythm; its command is rescaled from the joint scales of the
+    heading controller of its own, at its own rhythm; its command is rescaled from the joint scales of the
     file's ``metadata.body_profile`` (where it has them, on a body that has them) to the body's."""
     if not path:
         raise ValueError(f"actor {GAIT_PREFIX}FILE needs a config file, got {GAIT_PREFIX!r}")
@@ -96,8 +93,7 @@ def gait_actor(path: str, body: MujocoBody) -> GaitActor:
     theirs = (meta.get("body_profile") or {}).get("joint_scale")
     if own is not None and theirs is not None and body.layout == "joints":
         scale = np.tile(np.asarray(theirs, dtype=float) / np.asarray(own, dtype=float), 4)
-    return GaitActor(make_cpg(body, config), body.control_dt, body.layout == "tendons", scale, HeadingController(),
-                     GAIT_LAG)
+    return GaitActor(make_cpg(body, config), body.control_dt, body.layout == "tendons", scale, HeadingController())
 
 
 @dataclass
