@@ -8,7 +8,8 @@ the figures it checks:
 * ``cpg-copy`` (20k steps): w at its floor (within 0.005 of 0.4) by the end, 0 falls;
 * ``gait`` (50k steps; the actor a second CPG running the evolved trot ``go2_trot.json`` at its
   own rhythm, 4.4 Hz against the CPG's 3.5): w <= 0.45 with the probe gate, while the agreement
-  rule keeps w >= 0.85 (both are run);
+  rule keeps w >= 0.85 (both are run); ``--gait-config NAME`` runs another shipped config as the
+  actor (e.g. ``go2_trot-robust.json``, 5.0 Hz; ``go2_walk.json``, another phase pattern);
 * ``snn`` (150k steps): w <= 0.45, >= 90 % of the CPG-only speed over the last 50k steps, 0 falls;
 * every case: no fall in a probe or its recovery.
 
@@ -43,13 +44,15 @@ from spinalcpg.parallel import make_backend
 from spinalcpg.presets import build, maneuvering_variant
 from spinalcpg.sim.rollout import run_rollout
 
-GAIT_ACTOR = GAIT_PREFIX + str(resources.files("spinalcpg.presets") / "data" / "go2_trot.json")
+#: The shipped configs (``--gait-config NAME`` picks the ``gait`` case's actor among them).
+PRESETS = resources.files("spinalcpg.presets") / "data"
+GAIT_CONFIG = "go2_trot.json"
 #: case -> (actor, steps, gates)
 CASES: dict[str, tuple[str, int, tuple[str, ...]]] = {
     "zero": ("zero", 50_000, ("probe",)),
     "random": ("random", 50_000, ("probe",)),
     "cpg-copy": ("cpg-copy", 20_000, ("probe",)),
-    "gait": (GAIT_ACTOR, 50_000, ("probe", "agreement")),
+    "gait": (GAIT_PREFIX, 50_000, ("probe", "agreement")),  # + the config file
     "snn": ("snn", 150_000, ("probe",)),
 }
 UNEARNED_WEIGHT = 0.85
@@ -57,7 +60,7 @@ TAKEN_OVER_WEIGHT = 0.45
 FLOOR_TOLERANCE = 0.005
 MIN_SPEED_FRACTION = 0.9
 #: The blend sweep's fixed CPG weights and its rollouts' length (s).
-SWEEP_WEIGHTS = (0.9, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)
+SWEEP_WEIGHTS = (0.9, 0.8, 0.7, 0.6, 0.5, 0.4, 0.3, 0.2, 0.1)
 SWEEP_SECONDS = 12.0
 
 
@@ -156,10 +159,18 @@ class FixedBlend:
         return shift
 
 
-def sweep_cell(weight: float, gain: float, seed: int, variant: str | None) -> tuple:
+def gait_actor_name(config: str) -> str:
+    """The actor name of a CPG running the shipped config file ``config`` (e.g. ``go2_trot.json``)."""
+    path = PRESETS / config
+    if not path.is_file():
+        raise SystemExit(f"--gait-config must name a shipped config in {PRESETS}, got {config!r}")
+    return GAIT_PREFIX + str(path)
+
+
+def sweep_cell(weight: float, gain: float, seed: int, variant: str | None, actor_name: str) -> tuple:
     """(weight, gain, seed, speed m/s, falls, lock R) of the gait actor at a fixed blend weight."""
     body, cpg, _ = build("go2", None, None, variant)
-    actor = make_actor(GAIT_ACTOR, body.n_commands, body.control_dt, seed, body)
+    actor = make_actor(actor_name, body.n_commands, body.control_dt, seed, body)
     gate = FixedBlend(weight, RhythmFollower(body.control_dt, gain, ProbeConfig().follow_tau_s), actor)
     motor = GatedMotor(actor, cpg, body, gate, learn=False)
     r = run_rollout(body, cpg, SWEEP_SECONDS, seed, motor=motor, descending=HeadingController(), perturbation=0.5)
@@ -167,10 +178,10 @@ def sweep_cell(weight: float, gain: float, seed: int, variant: str | None) -> tu
     return weight, gain, seed, r.mean_forward_speed_mps, r.falls, float(abs(np.exp(1j * late).mean()))
 
 
-def blend_sweep(gains, seeds, variant, backend) -> None:
-    cells = [(w, g, s, variant) for g in gains for w in SWEEP_WEIGHTS for s in seeds]
+def blend_sweep(gains, seeds, variant, backend, config: str) -> None:
+    cells = [(w, g, s, variant, gait_actor_name(config)) for g in gains for w in SWEEP_WEIGHTS for s in seeds]
     rows = backend.map(sweep_cell, cells)
-    print(f"the evolved trot as the actor at fixed CPG weights, {SWEEP_SECONDS:g} s, seeds "
+    print(f"{config} as the actor at fixed CPG weights, {SWEEP_SECONDS:g} s, seeds "
           f"{', '.join(map(str, seeds))}: mean speed (m/s), falls, lock R (mean over the seeds)")
     print(f"{'follow gain':>11s} " + " ".join(f"{'w ' + format(w, '.1f'):>17s}" for w in SWEEP_WEIGHTS))
     for g in gains:
@@ -189,6 +200,8 @@ def main() -> int:
     p.add_argument("--follow-gains", type=float, nargs="+", default=[0.0, ProbeConfig().follow_gain],
                    help="the follower gains of the blend sweep (1/s; default 0 and the probe gate's)")
     p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--gait-config", default=GAIT_CONFIG, metavar="NAME",
+                   help=f"the shipped config the gait actor runs (case gait, --blend-sweep; default {GAIT_CONFIG})")
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
     p.add_argument("--steps", type=int, default=None, help="override the case's steps")
     p.add_argument("--out", default="probe", help="output prefix: OUT_CASE.png and OUT_CASE.json")
@@ -201,9 +214,11 @@ def main() -> int:
     backend = make_backend("local", args.workers)
     try:
         if args.blend_sweep:
-            blend_sweep(args.follow_gains, args.seeds, variant, backend)
+            blend_sweep(args.follow_gains, args.seeds, variant, backend, args.gait_config)
             return 0
         actor, steps, gates = CASES[args.case]
+        if args.case == "gait":
+            actor = gait_actor_name(args.gait_config)
         steps = args.steps or steps
         cells = [(gate, seed) for gate in gates for seed in args.seeds]
         serial = backend.workers == 1  # a progress bar per run where they run here
@@ -218,13 +233,13 @@ def main() -> int:
         runs.append((gate, r))
         lines.append(line)
         passed &= ok
-    name = "the evolved trot (go2_trot.json) as the actor" if args.case == "gait" else f"{args.case} actor"
-    plot_runs(runs, f"{args.out}_{args.case}.png",
+    name = f"{args.gait_config} as the actor" if args.case == "gait" else f"{args.case} actor"
+    tag = args.case if args.case != "gait" or args.gait_config == GAIT_CONFIG else f"gait-{args.gait_config[:-5]}"
+    plot_runs(runs, f"{args.out}_{tag}.png",
               f"Go2, {trot} trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
-    write_json(f"{args.out}_{args.case}.json",
+    write_json(f"{args.out}_{tag}.json",
                {"case": args.case, "lines": lines, "runs": [{"gate": g, **r.to_dict()} for g, r in runs]})
-    print(f"{args.case}: {'PASS' if passed else 'FAIL'}; curves {args.out}_{args.case}.png, "
-          f"data {args.out}_{args.case}.json")
+    print(f"{tag}: {'PASS' if passed else 'FAIL'}; curves {args.out}_{tag}.png, data {args.out}_{tag}.json")
     return 0 if passed else 1
 
 

@@ -24,8 +24,8 @@ motor command ``m`` (the blend)::
 an exponential mean over ``tau_s`` (about a stride, so the detector sees whole cycles, not
 one instant of the waveform). For ``m`` a copy of ``c`` shifted in time the lag is that shift;
 ``m = w c + (1 - w) a`` gives about ``(1 - w)`` times the actor's lead, so the CPG follows an
-actor in proportion to the control the actor holds: at w 0.9 it barely moves, below about 0.6
-it locks to a rhythm 0.9 Hz faster than its own (the evolved trot on the hand-tuned one, gain 40).
+actor in proportion to the control the actor holds: at w 0.9 it barely moves, from 0.8 down it
+locks to a rhythm 0.9 Hz faster than its own (the evolved Go2 trot on the hand-tuned one, gain 80).
 Removing from ``dc`` its part along ``c`` makes the detector blind to a command that only
 scales the CPG's (a zero actor, ``m = w c``: no lag, exactly), also while the CPG's amplitude
 grows (its maturation at the start) or the brainstem scales it.

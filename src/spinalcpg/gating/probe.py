@@ -110,10 +110,11 @@ class ProbeConfig:
         speed_full: speed / CPG speed that scores fully [-, (speed_zero, 2]]; default 0.9 (the
             share of the CPG's speed asked of an actor that takes over, issue #14).
         follow_gain: how fast the CPG follows the rhythm of the command sent
-            (:mod:`spinalcpg.gating.follow`) [1/s, [0, 1000]]; default 40 (0: off; the evolved Go2
-            trot as the actor, 0.9 Hz faster than the hand-tuned CPG, locks from blend weight 0.7
-            down and walks 1.5-2.3 m/s from 0.7 to 0.4; at 20 only from 0.4, and at 0.5-0.7 the
-            two beat at 0.4-0.6 m/s: ``bench_probe_gate.py --blend-sweep``).
+            (:mod:`spinalcpg.gating.follow`) [1/s, [0, 1000]]; default 80 (0: off; on the Go2's
+            hand-tuned trot, 3.5 Hz, the evolved trot as the actor, 4.4 Hz, locks from blend weight
+            0.8 down, the robust trot, 5.0 Hz, from 0.7, and neither at 0.9; at 40 they lock only
+            from 0.7 and 0.4, and the robust and careful trots were not handed control:
+            ``bench_probe_gate.py --blend-sweep``).
         follow_tau_s: time constant of the follower's detector [s, (0, 10]]; default 0.2 (about
             a stride of the Go2 trots; instantaneous, tau 0, the lock came and went).
     """
@@ -133,7 +134,7 @@ class ProbeConfig:
     fall_cost: float = param(0.3, "-", 0.0, 1.0, "competence lost per fall")
     speed_zero: float = param(0.6, "-", 0.0, 1.0, "speed fraction scoring 0")
     speed_full: float = param(0.9, "-", 0.0, 2.0, "speed fraction scoring 1", open_low=True)
-    follow_gain: float = param(40.0, "1/s", 0.0, 1000.0, "how fast the CPG follows the command sent")
+    follow_gain: float = param(80.0, "1/s", 0.0, 1000.0, "how fast the CPG follows the command sent")
     follow_tau_s: float = param(0.2, "s", 0.0, 10.0, "follower's detector time constant", open_low=True)
 
     def __post_init__(self) -> None:
