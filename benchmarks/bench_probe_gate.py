@@ -90,9 +90,10 @@ def verdict(case: str, gate: str, r) -> tuple[bool, str]:
     return ok, line
 
 
-def learning_cell(actor: str, steps: int, seed: int, gate: str, variant: str | None, progress: bool):
+def learning_cell(actor: str, steps: int, seed: int, gate: str, variant: str | None, reflexes: str,
+                  progress: bool):
     """One learning run (for the backend's workers), without its last rollout's trace."""
-    r = run_learning("go2", actor, steps, seed, gate=gate, variant=variant, progress=progress)
+    r = run_learning("go2", actor, steps, seed, gate=gate, variant=variant, reflexes=reflexes, progress=progress)
     r.last_rollout = None
     return r
 
@@ -200,6 +201,7 @@ def main() -> int:
     p.add_argument("--follow-gains", type=float, nargs="+", default=[0.0, ProbeConfig().follow_gain],
                    help="the follower gains of the blend sweep (1/s; default 0 and the probe gate's)")
     p.add_argument("--workers", type=int, default=1, help="local worker processes (default 1)")
+    p.add_argument("--reflexes", default="none", help="reflexes in the learning loop (default none; e.g. default)")
     p.add_argument("--gait-config", default=GAIT_CONFIG, metavar="NAME",
                    help=f"the shipped config the gait actor runs (case gait, --blend-sweep; default {GAIT_CONFIG})")
     p.add_argument("--seeds", type=int, nargs="+", default=[0, 1, 2])
@@ -222,10 +224,12 @@ def main() -> int:
         steps = args.steps or steps
         cells = [(gate, seed) for gate in gates for seed in args.seeds]
         serial = backend.workers == 1  # a progress bar per run where they run here
-        results = backend.map(learning_cell, [(actor, steps, seed, gate, variant, serial) for gate, seed in cells])
+        results = backend.map(learning_cell, [(actor, steps, seed, gate, variant, args.reflexes, serial)
+                                              for gate, seed in cells])
     finally:
         backend.close()
     trot = "evolved" if variant is None else "hand-tuned"
+    reflex_note = "" if args.reflexes == "none" else f" + reflexes {args.reflexes}"
     runs, lines, passed = [], [], True
     for (gate, _), r in zip(cells, results, strict=True):
         ok, line = verdict(args.case, gate, r)
@@ -236,7 +240,7 @@ def main() -> int:
     name = f"{args.gait_config} as the actor" if args.case == "gait" else f"{args.case} actor"
     tag = args.case if args.case != "gait" or args.gait_config == GAIT_CONFIG else f"gait-{args.gait_config[:-5]}"
     plot_runs(runs, f"{args.out}_{tag}.png",
-              f"Go2, {trot} trot CPG, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
+              f"Go2, {trot} trot CPG{reflex_note}, {name}: {steps} steps, seeds {', '.join(map(str, args.seeds))}")
     write_json(f"{args.out}_{tag}.json",
                {"case": args.case, "lines": lines, "runs": [{"gate": g, **r.to_dict()} for g, r in runs]})
     print(f"{tag}: {'PASS' if passed else 'FAIL'}; curves {args.out}_{tag}.png, data {args.out}_{tag}.json")

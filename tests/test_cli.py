@@ -98,3 +98,7 @@ def test_learn_runs_a_gait_actor_behind_either_gate(tmp_path, capsys):
     assert main(["learn", "--actor", "zero", "--gate", "agreement", "--steps", "300"]) == 0
     assert "agreement gate" in capsys.readouterr().out
     assert main(["learn", "--actor", "gait:"]) == 2
+    assert main(["learn", "--actor", "zero", "--steps", "300", "--reflexes", "default"]) == 0
+    assert "reflexes default" in capsys.readouterr().out
+    assert main(["learn", "--actor", "zero", "--steps", "300", "--reflexes", "bogus"]) == 2
+    assert "bogus" in capsys.readouterr().err

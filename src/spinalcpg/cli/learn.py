@@ -36,6 +36,8 @@ def add_parser(sub) -> None:
     p.add_argument("--config", default=None, metavar="FILE", help="cpg_config.json (default: shipped)")
     p.add_argument("--variant", default=None, metavar="NAME",
                    help="shipped config variant (default: 'handtuned' where shipped, the trot the actor learns best)")
+    p.add_argument("--reflexes", default="none", metavar="LIST",
+                   help="reflexes in the loop: none (default), default, all or names (see spinalcpg walk)")
     p.add_argument("--json", default=None, metavar="FILE", help="write the result (and curve data) as JSON")
     p.add_argument("--plot", default=None, metavar="FILE.png",
                    help="learning curve; the last row's gait diagram, traces and gate weight go to FILE_gait.png")
@@ -50,10 +52,10 @@ def run(args) -> int:
     if args.actor not in ACTORS and not (args.actor.startswith(GAIT_PREFIX) and len(args.actor) > len(GAIT_PREFIX)):
         raise ValueError(f"--actor must be one of {', '.join(ACTORS)} or {GAIT_PREFIX}FILE, got {args.actor!r}")
     print(f"spinalcpg learn: {args.robot}, {args.actor} actor, {args.gate} gate, {args.steps} control steps, "
-          f"seed {args.seed}")
+          f"seed {args.seed}, reflexes {args.reflexes}")
     print(ROW_HEADER)
     result = run_learning(args.robot, args.actor, args.steps, args.seed, gate=args.gate, perturbation=args.perturbation,
-                          gait=args.gait, config_path=args.config, variant=variant,
+                          gait=args.gait, config_path=args.config, variant=variant, reflexes=args.reflexes,
                           on_row=lambda row: tqdm.write(format_row(row)))
     print_final(result)
     if args.plot is not None:

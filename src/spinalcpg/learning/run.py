@@ -45,6 +45,7 @@ from spinalcpg.gating.probe import ProbeGate
 from spinalcpg.gating.rules import GATES, make_gate
 from spinalcpg.presets import build, make_cpg, resolve_config
 from spinalcpg.progress import progress_bar
+from spinalcpg.reflexes import make_reflexes
 from spinalcpg.sim.calibration import cpg_only_speed
 from spinalcpg.sim.metrics import RolloutResult
 from spinalcpg.sim.rollout import run_rollout
@@ -143,7 +144,7 @@ class LearningResult:
 
 def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 150_000, seed: int = 0, *,
                  gate: str = "probe", perturbation: float = 0.5, gait: str | None = None,
-                 config_path: str | None = None, variant: str | None = None,
+                 config_path: str | None = None, variant: str | None = None, reflexes="none",
                  rows: int = 10, progress: bool = True, on_row=None) -> LearningResult:
     """Run ``actor`` online behind the competence gate for ``steps`` control steps.
 
@@ -157,6 +158,9 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         gate: the competence rule, one of :data:`GATES` (default ``"probe"``).
         perturbation: start perturbation 0..1 of every (re)start.
         gait, config_path, variant: the CPG configuration (see ``spinalcpg walk``).
+        reflexes: the reflexes in the loop, as ``spinalcpg walk --reflexes`` takes them (``"none"``,
+            the default: the CPG's command alone; ``"default"``; names), also while the CPG-only
+            speed is measured.
         rows: table rows (rollouts), >= 1.
         progress: show one progress bar for the whole run.
         on_row: optional ``on_row(row_dict)`` called after each rollout.
@@ -179,7 +183,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         raise ValueError(f"gate must be one of {list(GATES)}, got {gate!r}")
     agent = make_actor(actor, body.n_commands, body.control_dt, seed, body) if isinstance(actor, str) else actor
     name = actor if isinstance(actor, str) else type(actor).__name__
-    cpg_speed = cpg_only_speed(body, cpg, seed, perturbation)
+    stages = make_reflexes(reflexes, body, cpg)
+    cpg_speed = cpg_only_speed(body, cpg, seed, perturbation, reflexes=stages)
     rule = gate
     gate = make_gate(rule, cpg_speed, body)
     gated = GatedMotor(agent, cpg, body, gate)
@@ -193,8 +198,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     for i in range(rows):
         gated.new_episode(rng)
         result = run_rollout(body, cpg, per_row * body.control_dt, seed + i, motor=motor,
-                             descending=HeadingController(), perturbation=perturbation, auto_reset=True,
-                             record=i == rows - 1)
+                             descending=HeadingController(), reflexes=stages, perturbation=perturbation,
+                             auto_reset=True, record=i == rows - 1)
         table.append(_row(i, per_row, result, gate))
         if on_row is not None:
             on_row(table[-1])
