@@ -4,8 +4,8 @@ While an actor holds a share of the control the body walks the rhythm of the
 blend, not the CPG's. An actor with a rhythm of its own (a second CPG at
 another frequency, an RL policy) beats against the CPG: the blend of two
 trots out of step is a trot of short strides, and handing control back to a
-CPG half a cycle away throws the trunk (the evolved Go2 trot as the actor fell
-6-8 times in 30k steps of probes down to blend weight 0.1). The spinal rhythm
+CPG out of step throws the trunk (the evolved Go2 trot as the actor, held a quarter
+cycle behind the CPG, fell 6-8 times in 30k steps of probes down to blend weight 0.1). The spinal rhythm
 generator of animals is entrained by movement it does not produce itself:
 sinusoidal hip movement entrains the fictive locomotor rhythm of the cat
 (Andersson & Grillner 1983, Acta Physiol Scand 118:229), so the rhythm that
