@@ -100,3 +100,30 @@ def test_ppo_trains_on_the_go2_env(go2_env):
     model.learn(total_timesteps=2000)
     action, _ = model.predict(go2_env.reset(seed=1)[0], deterministic=True)
     assert action.shape == (12,) and np.all(np.isfinite(action))
+
+
+def test_a_policy_that_walks_its_own_way_takes_over_through_the_env_behind_the_probe_gate():
+    """A second CPG (the evolved trot, at its own rhythm) as the agent: the probe gate lends it
+    control and lowers w within 3000 steps; the agreement rule keeps w at 0.9 on the same steps."""
+    from spinalcpg.actors.base import ActorObservation
+    from spinalcpg.learning.run import gait_actor
+    from spinalcpg.presets import preset_path
+
+    weights = {}
+    for gate in ("probe", "agreement"):
+        env = gym.make("spinalcpg/Go2-v0", config_path=str(preset_path("go2", "trot", "handtuned")), gate=gate)
+        u = env.unwrapped
+        policy = gait_actor(str(preset_path("go2", "trot")), u.body)
+        env.reset(seed=0)
+        for _ in range(3000):
+            s = u.loop.signals
+            action = policy.act(ActorObservation(s.state, u.cpg.phases, s.cpg_command, u.gate.blend_weight,
+                                                 u.body.standing_height, u._start_yaw))
+            _, _, terminated, truncated, info = env.step(action.astype(np.float32))
+            assert not terminated
+            if truncated:
+                env.reset()
+                policy.reset()
+        weights[gate] = info["cpg_weight"]
+        env.close()
+    assert weights["probe"] < 0.75 and weights["agreement"] == pytest.approx(0.9)
