@@ -77,6 +77,8 @@ class RhythmFollower:
     def __call__(self, cpg: SpinalCPG, cpg_command: np.ndarray, motor_command: np.ndarray) -> float:
         """Detect the lead of ``motor_command`` over ``cpg_command`` and shift ``cpg``'s phases toward it;
         returns the shift (rad, every leg)."""
+        if self.gain_per_s == 0.0:  # off: nothing to detect
+            return 0.0
         phase = float(cpg.phases[0])
         shift = 0.0
         if self._last_command is not None:
@@ -86,7 +88,7 @@ class RhythmFollower:
                 dc = dc - (float(dc @ cpg_command) / size) * cpg_command
             self._lead += self._k * (float((motor_command - cpg_command) @ dc) - self._lead)
             self._change += self._k * (float(dc @ dc) - self._change)
-            if self._change > MIN_CHANGE and self.gain_per_s > 0.0:
+            if self._change > MIN_CHANGE:
                 lag = min(MAX_LAG_STEPS, max(-MAX_LAG_STEPS, self._lead / self._change))
                 advance = float(wrap_angle(phase - self._last_phase))
                 shift = self.gain_per_s * self.control_dt * lag * advance
