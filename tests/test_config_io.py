@@ -128,15 +128,16 @@ def test_missing_file(tmp_path):
     assert "nope.json" in str(info.value)
 
 
-def test_a_file_written_before_a_later_field_loads_it_at_its_neutral_default(tmp_path):
+@pytest.mark.parametrize(("name", "value", "bad"), [("steering_amp_relief", 0.3, 1.5), ("steering_abd_lag", 0.5, 2.0)])
+def test_a_file_written_before_a_later_field_loads_it_at_its_neutral_default(tmp_path, name, value, bad):
     path = tmp_path / "old.json"
-    save_cpg_config(path, SpinalCPGConfig(steering_amp_relief=0.3))
+    save_cpg_config(path, SpinalCPGConfig(**{name: value}))
     doc = json.loads(path.read_text())
-    del doc["config"]["steering_amp_relief"]  # as files written before the field existed
+    del doc["config"][name]  # as files written before the field existed
     path.write_text(json.dumps(doc))
     config, _ = load_cpg_config(path)
-    assert config.steering_amp_relief == 0.0
-    doc["config"]["steering_amp_relief"] = 1.5
+    assert getattr(config, name) == 0.0
+    doc["config"][name] = bad
     path.write_text(json.dumps(doc))
-    with pytest.raises(ValueError, match="steering_amp_relief"):
+    with pytest.raises(ValueError, match=name):
         load_cpg_config(path)

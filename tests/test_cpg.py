@@ -224,6 +224,7 @@ def test_any_finite_input_gives_finite_commands_in_range(dt, arousal, freq_scale
     amplitudes=st.lists(st.floats(0.0, 2.0), min_size=4, max_size=4),
     gains=st.lists(st.floats(0.0, 3.0), min_size=4, max_size=4),
     steering_gains=st.lists(st.floats(0.0, 1.0), min_size=2, max_size=2),
+    lag=st.floats(-math.pi / 2, math.pi / 2),
     duty=st.sampled_from([0.5, 0.3, 0.71]),
     max_amplitude=st.floats(0.0, 2.0),
     n=st.sampled_from([1, ELEMENTWISE_MIN_BATCH + 3]),
@@ -231,12 +232,12 @@ def test_any_finite_input_gives_finite_commands_in_range(dt, arousal, freq_scale
     seed=st.integers(0, 2**16),
 )
 def test_commands_stay_in_range_whether_or_not_the_bound_skips_the_clip(
-        amplitudes, gains, steering_gains, duty, max_amplitude, n, dtype, seed):
+        amplitudes, gains, steering_gains, lag, duty, max_amplitude, n, dtype, seed):
     """The clip is skipped only where a bound proves it unnecessary: check that bound."""
     c = SpinalCPGConfig(abd_amplitude=amplitudes[0], hip_amplitude=amplitudes[1], knee_amplitude=amplitudes[2],
                         ankle_amplitude=amplitudes[3], stance_power=gains[0], swing_power=gains[1],
                         knee_swing_mult=gains[2], knee_stance_mult=gains[3], steering_stride_gain=steering_gains[0],
-                        steering_abd_gain=steering_gains[1], duty_factor=duty, base_amplitude=0.0,
+                        steering_abd_gain=steering_gains[1], steering_abd_lag=lag, duty_factor=duty, base_amplitude=0.0,
                         max_amplitude=max_amplitude, maturation_steps=0)
     rng = np.random.default_rng(seed)
     cpg = BatchedSpinalCPG(n, 16, 4, c, dtype=dtype)

@@ -117,6 +117,31 @@ def test_steering_abduction_sweep_signs():
     np.testing.assert_allclose(abd, [0.2, -0.2, -0.2, 0.2])
 
 
+@pytest.mark.parametrize("lag", [0.45, -0.3])
+def test_a_lagged_steering_sweep_is_the_sine_delayed_by_its_lag(lag):
+    c = SpinalCPGConfig(abd_amplitude=0.0, steering_abd_gain=0.4, steering_abd_lag=lag)
+    sign = np.array([1.0, -1.0, -1.0, 1.0])  # side x fore-aft: FL +, FR -, RL -, RR +
+    for phases in (PHASES, PHASES + 1.0):
+        abd = pattern(c, phases, steering=0.5)[:, 0]
+        np.testing.assert_allclose(abd, 0.5 * 0.4 * sign * np.sin(phases[0] - lag), atol=1e-12)
+
+
+@pytest.mark.parametrize("duty", [0.5, 0.44])
+def test_a_lagged_sweep_peaks_later_in_the_cycle_and_lag_0_is_the_hip_wave(duty):
+    phases = np.linspace(0.0, 2 * np.pi, 721)[:-1]
+    grid = np.tile(phases[:, None], (1, 4))
+
+    def sweep(lag):
+        c = SpinalCPGConfig(abd_amplitude=0.0, steering_abd_gain=0.4, steering_abd_lag=lag, duty_factor=duty)
+        return joint_pattern(phasors_from_phases(grid), c, 1.0, 1.0, 3).reshape(-1, 4, 3)[:, 0, 0]
+
+    c0 = SpinalCPGConfig(abd_amplitude=0.0, steering_abd_gain=0.4, duty_factor=duty, steering_stride_gain=0.0)
+    hip = joint_pattern(phasors_from_phases(grid), c0, 1.0, 0.0, 3).reshape(-1, 4, 3)[:, 0, 1]
+    np.testing.assert_allclose(sweep(0.0), 0.4 * hip / c0.hip_amplitude, atol=1e-12)  # FL: side +1, front +1
+    peak_delay = phases[np.argmax(sweep(0.5))] - phases[np.argmax(sweep(0.0))]
+    assert 0.3 < peak_delay < 0.7
+
+
 def test_batched_steering_per_robot():
     c = SpinalCPGConfig()
     z = phasors_from_phases(np.tile(PHASES, (3, 1)))

@@ -66,6 +66,11 @@ class SpinalCPGConfig:
             default 0.3.
         steering_abd_gain: amplitude of the stance-phase lateral foot sweep that
             yaws the trunk, per unit steering [-, [0, 1]]; default 0.3.
+        steering_abd_lag: phase lag of that sweep behind the hip's wave [rad, [-pi/2, pi/2]];
+            default 0. The sweep is ``cos(lag) S_hip - sin(lag) cos(phase)`` (``sin(phase - lag)``
+            at duty factor 0.5): the servos track their targets late, and more so the faster the
+            stride, so a sweep timed to the hip's target ends after its foot has lifted
+            (:mod:`spinalcpg.cpg.patterns`).
         steering_amp_relief: the amplitude is multiplied by ``1 - relief x |steering|``:
             a turn shortens every stride, as animals slow into a tight turn [-, [0, 0.9]];
             default 0 (none; the evolved Go2 trot ships 0.15: without it that fast trot falls in
@@ -99,6 +104,7 @@ class SpinalCPGConfig:
     maturation_steps: int = param(5000, "steps", 0, 10**12, "maturation ramp", integer=True)
     steering_stride_gain: float = param(0.3, "-", 0.0, 1.0, "stride asymmetry per steering")
     steering_abd_gain: float = param(0.3, "-", 0.0, 1.0, "lateral sweep per steering")
+    steering_abd_lag: float = param(0.0, "rad", -math.pi / 2, math.pi / 2, "lag of the lateral sweep")
     steering_amp_relief: float = param(0.0, "-", 0.0, 0.9, "amplitude shortened per unit |steering|")
     cpg_weight_start: float = param(0.8, "-", 0.0, 1.0, "CPG weight at step 0")
     cpg_weight_end: float = param(0.2, "-", 0.0, 1.0, "CPG weight after the fade")

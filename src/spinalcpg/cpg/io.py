@@ -53,7 +53,7 @@ from spinalcpg.atomic import write_json_atomic
 from spinalcpg.cpg.config import SpinalCPGConfig
 
 #: Fields added after the format's first release: absent, they take their default (neutral) value.
-LATER_FIELDS: frozenset[str] = frozenset({"steering_amp_relief"})
+LATER_FIELDS: frozenset[str] = frozenset({"steering_amp_relief", "steering_abd_lag"})
 
 FORMAT_NAME = "spinalcpg/cpg_config"
 FORMAT_VERSION = 1

@@ -39,9 +39,11 @@ Extensions, each neutral at its default:
 * steering ``s`` in [-1, 1] (+ = right): the hip amplitude of each leg is
   multiplied by ``1 + stride_gain x s x side`` (side +1 left, -1 right), so
   + steering shortens the right (inner) strides and lengthens the left; and a
-  stance-phase lateral sweep ``abd_gain x s x side x fore_aft x sin(phase)``
+  stance-phase lateral sweep ``abd_gain x s x side x fore_aft x sin(phase - abd_lag)``
   moves the front feet toward the inner side and the rear feet toward the
-  outer side during stance, which yaws the trunk the same way.
+  outer side during stance, which yaws the trunk the same way. (With a duty-factor
+  warp the sweep is ``cos(abd_lag) S_hip - sin(abd_lag) cos(phase)``: the hip's wave
+  and the oscillator's own state, both channels of the table.)
 
 Two-joint legs (``[hip, knee]``, :data:`spinalcpg.conventions.JOINTS_2`) have no
 abduction channel: the bump and the steering sweep are not read, and steering
@@ -263,7 +265,10 @@ class CommandMap:
             hip_row = 2 * N_LEGS + leg
             if 0 in col:  # abduction (two-joint legs have none)
                 self.straight[bump_row + leg, col[0]] = c.abd_amplitude / _BUMP_MAX  # sqrt(2) sin(phase / 2)
-                self.per_steering[hip_row, col[0]] = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
+                sweep = c.steering_abd_gain * LEG_SIDE[leg] * LEG_FORE_AFT[leg]
+                self.per_steering[hip_row, col[0]] = sweep * np.cos(c.steering_abd_lag)
+                if c.steering_abd_lag:  # sin(x - lag) = cos(lag) sin(x) - sin(lag) cos(x)
+                    self.per_steering[COS * N_LEGS + leg, col[0]] = -sweep * np.sin(c.steering_abd_lag)
             for t, (term, amp, positive, negative) in enumerate(shaped):
                 wave = (2 + t) * N_LEGS + leg
                 rect = (3 + terms + t) * N_LEGS + leg
@@ -332,12 +337,13 @@ def _bound(k: np.ndarray, terms: int, wave_bounds: np.ndarray) -> float:
     A term's wave ``S`` in ``[-m, m]`` (``m`` its entry of ``wave_bounds``: 1 for a sine, a
     little more for a warped wave's series) and its rectified copy ``max(S, 0)`` contribute
     ``k_w S + k_r max(S, 0)``, at most ``m max(|k_w|, |k_w + k_r|)``; the bump at most
-    ``sqrt(2) |k_bump|``; the state channels have no weight.
+    ``sqrt(2) |k_bump|``; the state channels (cos and sin, read by a lagged steering sweep) at most
+    ``|k_cos| + |k_sin|``.
     """
     rows = k.reshape(n_channels(terms), N_LEGS, -1)
-    waves, bump, rect = rows[2: 2 + terms], rows[2 + terms], rows[3 + terms:]
+    state, waves, bump, rect = rows[:2], rows[2: 2 + terms], rows[2 + terms], rows[3 + terms:]
     per_term = (np.maximum(np.abs(waves), np.abs(waves + rect)) * wave_bounds[:, None, None]).sum(axis=0)
-    return float((per_term + _BUMP_MAX * np.abs(bump)).sum(axis=0).max())
+    return float((per_term + _BUMP_MAX * np.abs(bump) + np.abs(state).sum(axis=0)).sum(axis=0).max())
 
 
 @lru_cache(maxsize=64)
