@@ -8,10 +8,12 @@ the mean forward speed (m/s), falls, the footfall lags behind front-left measure
 the foot contacts (cycles; FR, RL, RR;
 :mod:`spinalcpg.sim.footfalls`, circular mean over seeds) against the gait's,
 and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
-a lag error <= 0.1 for every gait on every robot.
+a lag error <= 0.1 for every gait on every robot. ``--hold-heading``: the brainstem holds the start
+heading from the IMU's yaw (:class:`~spinalcpg.brainstem.heading.HeadingController`, as ``spinalcpg walk
+--hold-heading``), so a gait that wanders sideways open loop (the Ant's gallop) is measured walking straight.
 
     python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seed 0] [--seconds 20]
-        [--reflexes none]
+        [--reflexes none] [--hold-heading]
 """
 
 from __future__ import annotations
@@ -48,8 +50,9 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
     parser.add_argument("--reflexes", default="default", help="default (default), all, none or names")
+    parser.add_argument("--hold-heading", action="store_true", help="hold the start heading (IMU yaw)")
     args = parser.parse_args()
-    conditions = Conditions(reflexes=args.reflexes)
+    conditions = Conditions(reflexes=args.reflexes, hold_heading=args.hold_heading)
     rows = []
     with progress_bar(total=len(args.robots) * len(args.gaits) * args.seeds, desc="gaits", unit="run") as bar:
         for robot in args.robots:
@@ -68,7 +71,7 @@ def main() -> None:
                 rows.append((robot, gait, source, float(np.mean(speeds)), falls, mean_lags,
                              lag_error(mean_lags, GAITS[gait])))
     print(f"gait table: seeds {args.seed}-{args.seed + args.seeds - 1} x {args.seconds:g} s, "
-          f"reflexes {args.reflexes}, perturbation 0.5; "
+          f"reflexes {args.reflexes}, perturbation 0.5{', heading held' if args.hold_heading else ''}; "
           f"targets >= {MIN_SPEED_MPS} m/s, 0 falls, lag error <= {MAX_LAG_ERROR} cycle")
     print(f"{'robot':<14}{'gait':<8}{'speed':>7}{'falls':>6}  {'lags FR RL RR (want)':<34}{'error':>6}  ok  config")
     for robot, gait, source, speed, falls, lags, error in rows:
