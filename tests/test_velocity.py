@@ -61,6 +61,18 @@ def test_map_reads_back_and_drives_monotonically():
     assert vmap.yaw_range_dps(0.5) == (-20.0, 20.0)
 
 
+def test_a_flat_turn_curve_asks_for_no_steering():
+    """Where steering turns nothing (the slowest node) or a run of it turns alike, the steering nearest 0."""
+    flat = {**MAP, "turn": {"speed_mps": [0.5, 2.0], "steering": [-1.0, -0.5, 0.0, 0.5, 1.0],
+                            "yaw_rate_dps": [[0.01] * 5, [80.0, 0.0, 0.0, 0.0, -80.0]], "max_steering": [1.0, 1.0]}}
+    vmap = VelocityMap.from_dict(flat)
+    for yaw in (-30.0, 0.0, 0.01, 30.0):
+        assert vmap.steering_for(yaw, 0.5) == 0.0
+    assert vmap.steering_for(0.0, 2.0) == 0.0  # the plateau -0.5 .. 0.5 holds 0 deg/s
+    assert vmap.steering_for(40.0, 2.0) == pytest.approx(-0.75)
+    assert vmap.steering_for(-500.0, 2.0) == 1.0
+
+
 @pytest.mark.parametrize(("robot", "gait", "variant"), shipped_maps())
 def test_shipped_velocity_maps_are_monotonic_in_speed(robot, gait, variant):
     vmap = velocity_map(robot, gait, None, variant)

@@ -106,10 +106,21 @@ class VelocityMap:
 
     def steering_for(self, yaw_rate_dps: float, speed_mps: float) -> float:
         """The steering in [-1, 1] for a yaw rate (deg/s, + counter-clockwise) at a speed (m/s),
-        clipped to the usable steering there."""
+        clipped to the usable steering there.
+
+        A yaw rate beyond the curve's reach is clipped to its nearest end; where the curve is flat
+        (a run of steering values that all turn alike, e.g. no turning at all at the slowest speed),
+        the steering nearest 0 of that run.
+        """
         steering, yaw = self.turn_curve(speed_mps)
-        # yaw falls with steering (STEERING_YAW_SIGN < 0): interpolate on its negative, which rises
-        return float(np.interp(STEERING_YAW_SIGN * yaw_rate_dps, STEERING_YAW_SIGN * yaw, steering))
+        # yaw falls with steering (STEERING_YAW_SIGN < 0): work on its negative, which rises
+        rising = STEERING_YAW_SIGN * yaw
+        target = min(max(STEERING_YAW_SIGN * yaw_rate_dps, float(rising[0])), float(rising[-1]))
+        first = int(np.searchsorted(rising, target, side="left"))
+        last = int(np.searchsorted(rising, target, side="right")) - 1
+        if first <= last:  # the target is reached exactly, over steering[first] .. steering[last]
+            return float(min(max(0.0, steering[first]), steering[last]))
+        return float(np.interp(target, rising[last:first + 1], steering[last:first + 1]))
 
     # -- files -----------------------------------------------------------------------
     def to_dict(self) -> dict:
