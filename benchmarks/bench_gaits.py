@@ -13,7 +13,7 @@ heading from the IMU's yaw (:class:`~spinalcpg.brainstem.heading.HeadingControll
 --hold-heading``), so a gait that wanders sideways open loop (the Ant's gallop) is measured walking straight.
 
     python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seed 0] [--seconds 20]
-        [--reflexes none] [--hold-heading]
+        [--reflexes none] [--hold-heading] [--variant fast]
 """
 
 from __future__ import annotations
@@ -51,13 +51,14 @@ def main() -> None:
     parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
     parser.add_argument("--reflexes", default="default", help="default (default), all, none or names")
     parser.add_argument("--hold-heading", action="store_true", help="hold the start heading (IMU yaw)")
+    parser.add_argument("--variant", default=None, help="a shipped variant of each config (default: the default)")
     args = parser.parse_args()
     conditions = Conditions(reflexes=args.reflexes, hold_heading=args.hold_heading)
     rows = []
     with progress_bar(total=len(args.robots) * len(args.gaits) * args.seeds, desc="gaits", unit="run") as bar:
         for robot in args.robots:
             for gait in args.gaits:
-                body, cpg, source = build(robot, gait)
+                body, cpg, source = build(robot, gait, variant=args.variant)
                 speeds, falls, lags = [], 0, []
                 for seed in range(args.seed, args.seed + args.seeds):
                     result = run_walk(body, cpg, conditions, args.seconds, seed, perturbation=0.5, record=True)
