@@ -3,7 +3,7 @@
 The policy is a second CPG running a shipped config at its own rhythm (the evolved Go2 trot,
 :func:`spinalcpg.learning.run.gait_actor`), stepping ``spinalcpg/Go2-v0`` (the hand-tuned trot's
 CPG, the env's own 1000-step episodes, resets without a seed keep the gate's competence) as an RL
-agent would; it reads the env's state where the actor interface does. Prints every ``--every``
+agent would, through the env's ``actor_observation()``. Prints every ``--every``
 steps the gate's w, competence, the mean forward speed since the last line and the falls, for
 the probe gate and the agreement rule.
 
@@ -18,7 +18,6 @@ import gymnasium as gym
 import numpy as np
 
 import spinalcpg  # noqa: F401 -- registers the environments
-from spinalcpg.actors.base import ActorObservation
 from spinalcpg.learning.run import gait_actor
 from spinalcpg.presets import preset_path
 
@@ -31,9 +30,7 @@ def run(gate: str, steps: int, seed: int, every: int, policy_config: str) -> Non
     policy.reset()
     falls, speeds = 0, []
     for step in range(1, steps + 1):
-        s = u.loop.signals
-        action = policy.act(ActorObservation(s.state, u.cpg.phases, s.cpg_command, u.gate.blend_weight,
-                                             u.body.standing_height, u._start_yaw))
+        action = policy.act(u.actor_observation())
         _, _, terminated, truncated, info = env.step(action.astype(np.float32))
         speeds.append(info["forward_speed_mps"])
         if terminated or truncated:

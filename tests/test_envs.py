@@ -105,7 +105,6 @@ def test_ppo_trains_on_the_go2_env(go2_env):
 def test_a_policy_that_walks_its_own_way_takes_over_through_the_env_behind_the_probe_gate():
     """A second CPG (the evolved trot, at its own rhythm) as the agent: the probe gate lends it
     control and lowers w within 3000 steps; the agreement rule keeps w at 0.9 on the same steps."""
-    from spinalcpg.actors.base import ActorObservation
     from spinalcpg.learning.run import gait_actor
     from spinalcpg.presets import preset_path
 
@@ -116,9 +115,7 @@ def test_a_policy_that_walks_its_own_way_takes_over_through_the_env_behind_the_p
         policy = gait_actor(str(preset_path("go2", "trot")), u.body)
         env.reset(seed=0)
         for _ in range(3000):
-            s = u.loop.signals
-            action = policy.act(ActorObservation(s.state, u.cpg.phases, s.cpg_command, u.gate.blend_weight,
-                                                 u.body.standing_height, u._start_yaw))
+            action = policy.act(u.actor_observation())
             _, _, terminated, truncated, info = env.step(action.astype(np.float32))
             assert not terminated
             if truncated:

@@ -169,9 +169,16 @@ class SpinalCPGEnv(gym.Env):
 
     def _observe(self) -> np.ndarray:
         """Plan the next step (brainstem, CPG, reflexes) and return what the agent sees of it."""
-        signals = self.loop.plan()
+        self.loop.plan()
+        return self.actor_observation().vector()
+
+    def actor_observation(self) -> ActorObservation:
+        """The step planned now as an actor (:mod:`spinalcpg.actors`) sees it: the observation vector's
+        fields, unflattened (the sensory state, the CPG's phases and command, the blend weight), so an
+        :class:`~spinalcpg.actors.base.Actor` can be the agent."""
+        signals = self.loop.signals
         return ActorObservation(signals.state, self.cpg.phases, signals.cpg_command, self.gate.blend_weight,
-                                self.body.standing_height, self._start_yaw).vector()
+                                self.body.standing_height, self._start_yaw)
 
     def reset(self, *, seed: int | None = None, options: dict | None = None):
         super().reset(seed=seed)
