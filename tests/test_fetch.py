@@ -15,7 +15,7 @@ from spinalcpg.bodies.base import (
     BodyState,  # noqa: E402
     parse_ball_xy,  # noqa: E402
 )
-from spinalcpg.brainstem.ball_chaser import BallBrake, BallChaser  # noqa: E402
+from spinalcpg.brainstem.ball_chaser import DEFAULT_BRAKE, TURN_SLOWDOWN, BallBrake, BallChaser  # noqa: E402
 from spinalcpg.cli import main  # noqa: E402
 from spinalcpg.presets import default_config  # noqa: E402
 from spinalcpg.scenes.builder import (  # noqa: E402
@@ -86,7 +86,9 @@ def test_chaser_steers_toward_the_ball_and_brakes_near_it():
     chaser = BallChaser(lambda: ball, BALL_RADIUS_M)
     chaser(state)
     out = chaser(BodyState(**{**state.__dict__, "time": 0.1}))
-    assert out.steering > 0.0 and out.amp_scale == 1.0 and chaser.distance_m == pytest.approx(2.9)
+    # far away the brake is off: a hard turn alone slows it, by turn_slowdown per unit steering
+    assert out.steering > 0.0 and chaser.distance_m == pytest.approx(2.9)
+    assert out.amp_scale == pytest.approx(1.0 - TURN_SLOWDOWN * out.steering) and out.amp_scale < 1.0
     ball[:] = [0.7, 0.0, 0.1]  # 0.6 m away: braking
     assert 0.3 < chaser(BodyState(**{**state.__dict__, "time": 0.2})).amp_scale < 0.6
     ball[:] = [0.4, 0.0, 0.1]  # 0.3 m: arrived, stands at the brake's floor ...
@@ -95,7 +97,26 @@ def test_chaser_steers_toward_the_ball_and_brakes_near_it():
     assert chaser(BodyState(**{**state.__dict__, "time": 0.4})).amp_scale == pytest.approx(0.1)
     ball[:] = [0.8, 0.0, 0.1]
     assert chaser(BodyState(**{**state.__dict__, "time": 0.5})).amp_scale > 0.3 and not chaser.arrived
-    assert BallChaser(lambda: ball, BALL_RADIUS_M, brake=None)(state).amp_scale == 1.0
+    assert BallChaser(lambda: ball, BALL_RADIUS_M, brake=None)(state).amp_scale == 1.0  # straight ahead
+
+
+def test_chaser_turn_slowdown_is_checked_and_zero_turns_at_full_amplitude():
+    z3 = np.zeros(3)
+    state = BodyState(time=0.0, position=z3, yaw=0.0, up_z=1.0, height=0.3, linear_velocity=z3, yaw_rate=0.0,
+                      joint_positions=np.zeros(12), joint_velocities=np.zeros(12),
+                      foot_contacts=np.zeros(4, dtype=bool))
+    behind = np.array([-3.0, -0.5, 0.1])  # an about-turn: a hard turn
+    later = BodyState(**{**state.__dict__, "time": 0.1})
+    for brake in (DEFAULT_BRAKE, None):
+        slowed, full = (BallChaser(lambda: behind, BALL_RADIUS_M, brake=brake, turn_slowdown=k)
+                        for k in (TURN_SLOWDOWN, 0.0))
+        slowed(state), full(state)  # the first call starts the heading controller's clock
+        slowed, full = slowed(later), full(later)
+        assert abs(slowed.steering) > 0.5 and slowed.steering == full.steering
+        assert full.amp_scale == 1.0 and slowed.amp_scale == pytest.approx(1.0 - TURN_SLOWDOWN * abs(slowed.steering))
+    for bad in (-0.1, 1.5, float("nan")):
+        with pytest.raises(ValueError, match="turn_slowdown"):
+            BallChaser(lambda: behind, BALL_RADIUS_M, turn_slowdown=bad)
 
 
 def test_placements_are_fixed_by_the_seed_and_in_range():

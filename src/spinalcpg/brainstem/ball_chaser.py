@@ -8,7 +8,15 @@ Each control step the chaser (a ``descending`` function, ``state -> Drive``)
 2. points the heading controller at the ball's bearing (steering; + turns right);
 3. sets ``amp_scale = proximity_brake(max(0, d - stop_distance_m), ...)`` with
    the :class:`BallBrake` parameters, or the brake's floor once arrived (1.0
-   throughout with ``brake=None``).
+   throughout with ``brake=None``);
+4. slows for a hard turn: until arrived, ``amp_scale <= 1 - turn_slowdown x |steering|``
+   (with or without the brake). Animals slow before a tight turn (hunting cheetahs
+   decelerate into their turns, Wilson et al., Nature 498:185, 2013). Measured on the
+   Go2 trot with its turning gains of 2026-12-24 (``bench_steering.py``'s ball table, 20
+   placements from each placement seed): without it 13 / 20 balls of seed 0 were reached
+   (7 falls in about-turns at full speed); with 0.1 / 0.2 / 0.3, 18 / 17 / 20, and 0.3 fell on
+   2, 1 and 1 balls of placement seeds 1-3; with 0.5, 20 / 20 on each of seeds 0-7 (0 falls;
+   chosen on seeds 0-3), slowest reach 9.2 s (7.9 with the earlier, weaker-turning gains).
 
 The brake's distance is measured from ``stop_distance_m`` rather than from 0,
 and the chaser stands once it has arrived. Both follow from the Go2 (0.1 m
@@ -35,7 +43,7 @@ from spinalcpg.bodies.base import BodyState
 from spinalcpg.brainstem.brake import proximity_brake
 from spinalcpg.brainstem.heading import DEFAULT_GAINS, HeadingController, HeadingGains
 from spinalcpg.cpg.drive import Drive
-from spinalcpg.params import check_fields, param
+from spinalcpg.params import check_fields, check_number, param
 
 
 @dataclass(frozen=True)
@@ -77,6 +85,8 @@ class BallBrake:
 DEFAULT_BRAKE = BallBrake()
 #: Below this ball distance the chaser keeps its last bearing (m).
 HOLD_BEARING_M = 0.3
+#: Amplitude scale given up per unit |steering| while the chaser walks to the ball (-).
+TURN_SLOWDOWN = 0.5
 
 
 class BallChaser:
@@ -89,22 +99,27 @@ class BallChaser:
         gains: heading PID gains (:class:`HeadingGains`).
         brake: :class:`BallBrake`, or None to walk at full amplitude (``--no-brake``).
         hold_bearing_m: keep the last bearing below this ball distance [m, >= 0]; default 0.3.
+        turn_slowdown: amplitude scale given up per unit |steering| on the way to the ball
+            [-, [0, 1]]; default 0.5 (see the module doc; 0 walks turns at full amplitude).
 
     After each call :attr:`distance_m` is the ball distance it acted on.
     """
 
     def __init__(self, ball_position: Callable[[], np.ndarray], ball_radius_m: float,
                  gains: HeadingGains = DEFAULT_GAINS,
-                 brake: BallBrake | None = DEFAULT_BRAKE, hold_bearing_m: float = HOLD_BEARING_M) -> None:
+                 brake: BallBrake | None = DEFAULT_BRAKE, hold_bearing_m: float = HOLD_BEARING_M,
+                 turn_slowdown: float = TURN_SLOWDOWN) -> None:
         if brake is not None and not isinstance(brake, BallBrake):
             raise ValueError(f"brake must be a BallBrake or None, got {type(brake).__name__}")
         for name, value in (("ball_radius_m", ball_radius_m), ("hold_bearing_m", hold_bearing_m)):
             if not (math.isfinite(value) and value >= 0.0):
                 raise ValueError(f"{name} must be a finite number >= 0 (m), got {value!r}")
+        check_number("turn_slowdown", turn_slowdown, 0.0, 1.0)
         self.ball_radius_m = float(ball_radius_m)
         self.ball_position = ball_position
         self.brake = brake
         self.hold_bearing_m = hold_bearing_m
+        self.turn_slowdown = float(turn_slowdown)
         self.heading = HeadingController(gains=gains)
         self.reset()
 
@@ -122,12 +137,13 @@ class BallChaser:
         if self.distance_m >= self.hold_bearing_m or self.heading.target is None:
             self.heading.set_target(math.atan2(dy, dx))
         steering = self.heading.steering(state)
+        turning = 1.0 - self.turn_slowdown * abs(steering)
         if self.brake is None:
-            return Drive(steering=steering)
+            return Drive(steering=steering, amp_scale=turning)
         b = self.brake
         if self.arrived and self.distance_m > b.resume_m:
             self.arrived = False
         elif not self.arrived and self.distance_m < b.arrive_m:
             self.arrived = True
-        amp = b.floor if self.arrived else b.amp_scale(self.distance_m)
+        amp = b.floor if self.arrived else min(b.amp_scale(self.distance_m), turning)
         return Drive(steering=steering, amp_scale=amp)

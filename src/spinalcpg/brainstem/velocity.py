@@ -55,7 +55,9 @@ class VelocityGains:
         filter_s: time constant of the low-pass filter on the sensed speed and yaw rate
             [s, (0, 5]]; default 0.3.
         max_speed_correction: largest |speed correction| as a fraction of the map's top speed
-            [-, [0, 1]]; default 0.3.
+            [-, [0, 1]]; default 0.7 (a hard turn shortens the stride, so a turn at 1 m/s is walked
+            at the drive of a faster walk: the Go2 trot's +-90 deg/s at 1 m/s needs it; with 0.3 it
+            reached +-51 deg/s).
         max_yaw_correction_dps: largest |yaw-rate correction| [deg/s, [0, 360]]; default 45.
     """
 
@@ -64,7 +66,7 @@ class VelocityGains:
     kp_yaw: float = param(0.2, "-", 0.0, 5.0, "yaw-rate correction per deg/s of error")
     ki_yaw: float = param(1.0, "1/s", 0.0, 10.0, "yaw-rate correction per deg of heading error")
     filter_s: float = param(0.3, "s", 0.0, 5.0, "low-pass time constant of the senses", open_low=True)
-    max_speed_correction: float = param(0.3, "-", 0.0, 1.0, "largest speed correction / top speed")
+    max_speed_correction: float = param(0.7, "-", 0.0, 1.0, "largest speed correction / top speed")
     max_yaw_correction_dps: float = param(45.0, "deg/s", 0.0, 360.0, "largest yaw-rate correction")
 
     def __post_init__(self) -> None:

@@ -26,7 +26,10 @@ Descending modulation: a turn's lean is wanted, not a disturbance, so the
 corrections are scaled by ``1 - steering_relief x |steering|`` (the drive's
 steering; reflex gains are set by descending commands in animals too, e.g.
 Prochazka 1989). Measured on the evolved Go2 trot: without the relief the reflex
-tips the robot over in hard turns (steering +-1). A climb, sensed as a sustained nose-up pitch, turns
+tips the robot over in hard turns (steering +-1); with its turning gains of 2026-12-24 (a sweep
+that turns +-120 deg/s) even at 0.75 of its strength it tipped 6 of 20 held turns at steering +-0.25
+(seeds 0-9 x 20 s), so the default relief, 4, turns it off from ``|steering|`` 0.25, as the sway
+reflex: 0 falls and no non-foot contact at every held steering. A climb, sensed as a sustained nose-up pitch, turns
 it down too (:class:`~spinalcpg.reflexes.base.HillRelief`, off at ``hill_off_rad``).
 """
 
@@ -53,7 +56,8 @@ class PostureGains:
             [rad, [0, 0.5]]; default 0.05.
         abd_gain: abduction per unit of the roll correction [-, [0, 3]]; default 0.5.
         limit: largest correction of any one command [-, [0, 1]]; default 0.4.
-        steering_relief: how much the drive's steering turns the reflex down [-, [0, 1]]; default 1.
+        steering_relief: how much the drive's steering turns the reflex down [-, [0, 10]]; default 4
+            (off from ``|steering|`` 0.25; see the module doc).
         adapt_s: time constant of the attitude reference [s, [0, 30]]; default 0 (level against
             gravity, no adaptation).
         hill_off_rad: sustained nose-up pitch (a climb) at which the reflex is off [rad, [0, 1.5]];
@@ -66,7 +70,7 @@ class PostureGains:
     deadband: float = param(0.05, "rad", 0.0, 0.5, "sway left alone")
     abd_gain: float = param(0.5, "-", 0.0, 3.0, "abduction per unit roll correction")
     limit: float = param(0.4, "-", 0.0, 1.0, "largest correction")
-    steering_relief: float = param(1.0, "-", 0.0, 1.0, "reflex turned down per unit |steering|")
+    steering_relief: float = param(4.0, "-", 0.0, 10.0, "reflex turned down per unit |steering|")
     adapt_s: float = param(0.0, "s", 0.0, 30.0, "time constant of the attitude reference (0: none)")
     hill_off_rad: float = param(0.15, "rad", 0.0, 1.5, "sustained nose-up pitch that turns it off (0: never)")
 
