@@ -91,7 +91,8 @@ def test_generation_seeds_are_shared_by_a_generation_and_new_each_generation():
     assert generation_seeds(1, 0, 3) != generation_seeds(2, 0, 3)
 
 
-@pytest.mark.parametrize(("field", "value"), [("seeds", 0), ("popsize", 1), ("seed", 0), ("seconds", -1.0)])
+@pytest.mark.parametrize(("field", "value"), [("seeds", 0), ("popsize", 1), ("seed", 0), ("seconds", -1.0),
+                                             ("layouts", 0)])
 def test_bad_settings_name_the_field(field, value):
     with pytest.raises(ValueError, match=field):
         EvolutionSettings("go2", "trot", **{field: value})
@@ -204,6 +205,22 @@ def test_randomised_fitness_runs_every_seed_under_every_condition():
     (_, flat), (_, kicked) = runs[:2]
     assert flat["falls"] == 0
     assert flat["lateral_drift_m"] < kicked["lateral_drift_m"]  # a 3 m/s kick at 3 s throws it sideways
+
+
+def test_terrain_layouts_are_picked_by_the_seed_modulo_the_runs_layouts():
+    from spinalcpg.evolution.fitness import TERRAIN_LAYOUTS, _scene
+    from spinalcpg.sim.conditions import parse_conditions
+
+    boxes = parse_conditions("boxes:0.06")
+
+    def heights(seed, layouts):
+        scene = _scene(seed, boxes, layouts)
+        return scene.terrain.grid(scene.terrain_seed).heights
+
+    assert np.array_equal(heights(1, TERRAIN_LAYOUTS), heights(1 + TERRAIN_LAYOUTS, TERRAIN_LAYOUTS))
+    assert not np.array_equal(heights(1, 64), heights(1 + TERRAIN_LAYOUTS, 64))  # more layouts: another field
+    assert np.array_equal(heights(1, 64), heights(65, 64))
+    assert EvolutionSettings("go2", "trot").layouts == TERRAIN_LAYOUTS
 
 
 def test_a_gait_weight_scores_the_footfalls_against_the_configs_offsets():

@@ -27,6 +27,7 @@ from spinalcpg.cli.common import check_outputs
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.gaits import gait_offsets
 from spinalcpg.evolution import (
+    TERRAIN_LAYOUTS,
     Budget,
     EvolutionSettings,
     FitnessWeights,
@@ -69,6 +70,9 @@ def add_parser(sub) -> None:
                         "friction:MU, payload:KG, delay:S, steering:X, joined by + (default: flat)")
     e.add_argument("--reflexes", default="none", metavar="LIST",
                    help="reflexes of every rollout: none (default), default, all, or names")
+    e.add_argument("--layouts", type=int, default=TERRAIN_LAYOUTS,
+                   help=f"random terrains are laid out in this many ways, picked by each rollout's seed "
+                        f"(default {TERRAIN_LAYOUTS}; more fit fewer layouts' quirks, each new one costs a compile)")
     w = p.add_argument_group("fitness weights (per rollout, in m/s units)")
     w.add_argument("--w-fall", type=float, default=1.0, help="per fall (default 1)")
     w.add_argument("--w-drift", type=float, default=1.0, help="per m/s of lateral drift (default 1)")
@@ -100,7 +104,7 @@ def run(args) -> int:
                          joint_scales=args.joint_scales, offsets=args.offsets)
     weights = FitnessWeights(args.w_fall, args.w_drift, args.w_heading, args.w_cot, args.cot_target, args.w_gait)
     settings = EvolutionSettings(args.robot, gait, args.seconds, args.seeds, args.popsize, args.sigma, args.seed,
-                                 args.perturbation, weights, tuple(args.conditions), args.reflexes)
+                                 args.perturbation, weights, tuple(args.conditions), args.reflexes, args.layouts)
     budget = Budget(args.generations, args.minutes)
     checkpoint = args.checkpoint
     backend = make_backend(args.backend, args.workers, args.address)

@@ -10,10 +10,10 @@ module          what
 =============== ==========================================================
 """
 
-from spinalcpg.evolution.fitness import FitnessWeights
+from spinalcpg.evolution.fitness import TERRAIN_LAYOUTS, FitnessWeights
 from spinalcpg.evolution.genome import Genome, make_genome, profile_dict
 from spinalcpg.evolution.search import Budget, EvolutionSettings, RunState, evolve
 from spinalcpg.parallel import make_backend
 
-__all__ = ["Budget", "EvolutionSettings", "FitnessWeights", "Genome", "RunState", "evolve", "make_backend",
-           "make_genome", "profile_dict"]
+__all__ = ["TERRAIN_LAYOUTS", "Budget", "EvolutionSettings", "FitnessWeights", "Genome", "RunState", "evolve",
+           "make_backend", "make_genome", "profile_dict"]

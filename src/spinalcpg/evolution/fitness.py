@@ -17,7 +17,7 @@ with ``w_gait`` > 0 the gait must make its own footfall pattern. A genome's fitn
 each seed starts from a randomly perturbed state (``perturbation``) under every one of the
 task's :class:`~spinalcpg.sim.conditions.Conditions` (flat ground and no reflexes by default;
 randomised terrain, kicks, friction, payload and reflexes for a robust gait), a random
-terrain laid out as one of :data:`TERRAIN_LAYOUTS` layouts picked by the seed.
+terrain laid out as one of the task's ``layouts`` (default :data:`TERRAIN_LAYOUTS`) layouts picked by the seed.
 
 :func:`evaluate_genome` is a pure function of ``(task, x, seeds)``: the same
 arguments give the same scores on any backend and in any process.
@@ -44,8 +44,10 @@ from spinalcpg.sim.footfalls import SETTLE_S, footfall_lags, lag_error, period_f
 NO_MOVE_COT = 10.0
 #: Score of a genome that decodes to an invalid profile or config.
 INVALID_SCORE = -10.0
-#: Random terrains of a run are laid out in this many ways (picked by the rollout's seed), so that
-#: each process compiles each scene once and reuses it.
+#: Random terrains of a run are laid out in this many ways by default (picked by the rollout's seed), so
+#: that each process compiles each scene once and reuses it. A gait evolved on few layouts can fit them
+#: (a careful trot evolved on 4 box fields kept its heading on them and wandered on others), so a run
+#: may ask for more (``RolloutTask.layouts``; a scene not cached costs a compile, about 0.2 s for the Go2).
 TERRAIN_LAYOUTS = 4
 #: Compiled scene models kept per process (a Go2 on boxes is about 40 MB).
 MODEL_CACHE_SIZE = 16
@@ -106,6 +108,8 @@ class RolloutTask:
         perturbation: start perturbation scale 0..1 (``MujocoBody.reset``).
         weights: fitness weights.
         conditions: every seed runs once under each (default: flat ground, no reflexes).
+        layouts: random terrains are laid out in this many ways, picked by the rollout's seed (>= 1;
+            default :data:`TERRAIN_LAYOUTS`).
     """
 
     robot: str
@@ -114,6 +118,7 @@ class RolloutTask:
     perturbation: float
     weights: FitnessWeights
     conditions: tuple[Conditions, ...] = PLAIN
+    layouts: int = TERRAIN_LAYOUTS
 
 
 def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) -> list[tuple[float, dict | None]]:
@@ -126,14 +131,15 @@ def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) ->
     runs = [(int(seed), c) for seed in seeds for c in task.conditions]
     try:
         config, profile = task.genome.decode(x)
-        first = _make_body(task.robot, profile, _scene(*runs[0]))  # refuses a bad profile before any rollout
+        # refuses a bad profile before any rollout
+        first = _make_body(task.robot, profile, _scene(*runs[0], task.layouts))
     except ValueError:
         return [(INVALID_SCORE, None)] * len(runs)
     cpg = SpinalCPG(first.n_commands, first.joints_per_leg, config)  # every rollout resets it
     out = []
     for k, (seed, conditions) in enumerate(runs):
         # one body at a time: each holds its own copy of a scene model (tens of MB on a terrain)
-        body = first if k == 0 else _make_body(task.robot, profile, _scene(seed, conditions))
+        body = first if k == 0 else _make_body(task.robot, profile, _scene(seed, conditions, task.layouts))
         result = run_walk(body, cpg, conditions, task.seconds, seed, perturbation=task.perturbation,
                           stop_on_fall=True, record=task.weights.gait > 0.0)
         metrics = result.to_dict()
@@ -169,9 +175,9 @@ def mean_metrics(runs: list[dict | None]) -> dict | None:
     return out
 
 
-def _scene(seed: int, conditions: Conditions) -> Scene:
-    """The scene of one rollout: its terrain laid out as one of :data:`TERRAIN_LAYOUTS`, picked by ``seed``."""
-    return conditions.scene(seed % TERRAIN_LAYOUTS)
+def _scene(seed: int, conditions: Conditions, layouts: int) -> Scene:
+    """The scene of one rollout: its terrain laid out as one of ``layouts`` layouts, picked by ``seed``."""
+    return conditions.scene(seed % layouts)
 
 
 def _make_body(robot: str, profile: dict, scene: Scene):

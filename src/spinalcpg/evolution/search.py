@@ -39,7 +39,7 @@ import numpy as np
 from spinalcpg.atomic import write_json_atomic
 from spinalcpg.cpg.io import save_cpg_config
 from spinalcpg.evolution.checkpoint import RunState, checkpoint_doc, read_checkpoint, restore_cma
-from spinalcpg.evolution.fitness import FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
+from spinalcpg.evolution.fitness import TERRAIN_LAYOUTS, FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
 from spinalcpg.evolution.genome import Genome
 from spinalcpg.progress import progress_bar
 from spinalcpg.sim.conditions import Conditions, parse_conditions
@@ -61,6 +61,8 @@ class EvolutionSettings:
         conditions: condition specs (:func:`~spinalcpg.sim.conditions.parse_conditions`, e.g.
             ``boxes:0.06+kick:1``); every seed runs under each. Default ``("flat",)``.
         reflexes: the reflexes of every rollout (``none``, ``default``, ``all`` or names). Default none.
+        layouts: random terrains are laid out in this many ways, picked by each rollout's seed, >= 1.
+            Default :data:`~spinalcpg.evolution.fitness.TERRAIN_LAYOUTS` (4).
     """
 
     robot: str
@@ -74,6 +76,7 @@ class EvolutionSettings:
     weights: FitnessWeights = field(default_factory=FitnessWeights)
     conditions: tuple[str, ...] = ("flat",)
     reflexes: str = "none"
+    layouts: int = TERRAIN_LAYOUTS
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "conditions", tuple(self.conditions))
@@ -83,6 +86,7 @@ class EvolutionSettings:
         checks = (
             ("seconds", math.isfinite(self.seconds) and self.seconds > 0, "a number > 0"),
             ("seeds", self.seeds >= 1, "an integer >= 1"),
+            ("layouts", self.layouts >= 1, "an integer >= 1"),
             ("popsize", self.popsize >= 2, "an integer >= 2"),
             ("sigma0", 0.0 < self.sigma0 < 1.0, "in (0, 1)"),
             ("seed", self.seed >= 1, "an integer >= 1 (cma treats 0 as 'from the clock')"),
@@ -148,7 +152,7 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
         ValueError: resuming from a missing or mismatched checkpoint.
     """
     task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights,
-                       settings.rollout_conditions())
+                       settings.rollout_conditions(), settings.layouts)
     identity = _identity(settings, genome)
     if resume:  # every field is checked before the fresh strategy takes the numbers
         fields, random_state, state = read_checkpoint(Path(checkpoint), identity, genome.size, settings.popsize)
@@ -206,9 +210,13 @@ def _should_stop(es, state: RunState, budget: Budget, started: float) -> bool:
 
 
 def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
-    """What a checkpoint must match to be resumed, as JSON."""
+    """What a checkpoint must match to be resumed, as JSON (the default ``layouts`` is left out, so that
+    checkpoints written before the setting existed still resume)."""
+    fields = settings.to_dict()
+    if fields["layouts"] == TERRAIN_LAYOUTS:
+        del fields["layouts"]
     return json.loads(json.dumps({
-        "settings": settings.to_dict(),
+        "settings": fields,
         "genes": [dataclasses.asdict(g) for g in genome.genes],
         "base_config": dataclasses.asdict(genome.base_config),
         "base_profile": genome.base_profile,
