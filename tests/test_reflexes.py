@@ -124,10 +124,15 @@ def test_posture_lengthens_the_sinking_side_and_end_and_steps_toward_the_fall():
     reflex(spinning)
     assert np.all(_legs(spinning.command, 2)[RIGHT] < 0)
     assert np.abs(rolled.cpg_command).max() == 0.0  # the CPG's own command untouched
-    turning = _signals(roll=0.2)
-    turning.drive = Drive(steering=1.0)  # a hard turn's lean is wanted: the reflex is turned down
-    reflex(turning)
-    assert turning.command is turning.cpg_command
+    for steering in (0.25, -0.5, 1.0):  # a turn's lean is wanted: off from |steering| 0.25 (relief 4)
+        turning = _signals(roll=0.2)
+        turning.drive = Drive(steering=steering)
+        reflex(turning)
+        assert turning.command is turning.cpg_command
+    gentle = _signals(roll=0.2)
+    gentle.drive = Drive(steering=0.1)  # turned down by 1 - 4 x 0.1, not off
+    reflex(gentle)
+    assert 0.0 < np.abs(gentle.command).max() < np.abs(rolled.command).max()
 
 
 def test_load_feedback_advances_an_early_touchdown_and_holds_a_loaded_late_stance():

@@ -183,6 +183,16 @@ def test_a_speed_command_is_followed(go2_walker):
     assert steady_turn(open_loop.trace, 4.0)[1] == pytest.approx(1.5, rel=0.25)  # the map alone, roughly
 
 
+def test_the_go2_trot_turns_at_90_deg_per_s_at_1_mps(go2_walker):
+    body, cpg, vmap = go2_walker
+    for yaw_rate in (-90.0, 90.0):  # issue #13's hardest turn, within its 15 %, with the default reflexes
+        result = run_walk(body, cpg, Conditions(speed_mps=1.0, yaw_rate_dps=yaw_rate), 14.0, 0, velocity=vmap,
+                          record=True)
+        turn, speed = steady_turn(result.trace, 6.0)  # the speed correction settles in about 6 s
+        assert result.falls == 0
+        assert turn == pytest.approx(yaw_rate, rel=0.15) and speed == pytest.approx(1.0, rel=0.1)
+
+
 def test_calibration_measures_and_fits_a_small_grid():
     body, cpg = make_walker("ant")
     vmap = calibrate_velocity(body, cpg, CalibrationSettings(seeds=1, seconds=3.0, settle_s=1.0),

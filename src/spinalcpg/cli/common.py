@@ -89,7 +89,7 @@ def check_outputs(args: argparse.Namespace, **suffixes: tuple[str, ...]) -> None
 
 def maneuvering_variant_for(args) -> str | None:
     """``--variant``, or, without ``--variant`` and ``--config``, the robot's maneuvering variant
-    (:func:`spinalcpg.presets.maneuvering_variant`): what ``fetch`` and ``learn`` run by default."""
+    (:func:`spinalcpg.presets.maneuvering_variant`): what ``learn`` runs by default."""
     if args.variant is not None or args.config is not None:
         return args.variant
     return maneuvering_variant(args.robot, args.gait or "trot")

@@ -46,7 +46,7 @@ def add_parser(sub) -> None:
 
 def run(args) -> int:
     check_outputs(args, json=(), plot=IMAGE_SUFFIXES)
-    variant = maneuvering_variant_for(args)  # turning and braking: the maneuvering trot where shipped
+    variant = maneuvering_variant_for(args)  # the trot the spiking actor learns (issue #14's figures)
     if args.seed < 0:
         raise ValueError(f"--seed must be >= 0, got {args.seed}")
     if args.actor not in ACTORS and not (args.actor.startswith(GAIT_PREFIX) and len(args.actor) > len(GAIT_PREFIX)):

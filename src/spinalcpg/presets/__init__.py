@@ -30,8 +30,8 @@ from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.scenes import Scene, make_scene_body
 
 #: The variant ``learn`` prefers where a robot ships it: the hand-tuned Go2 trot (1.66 m/s), the
-#: rhythm the spiking actor imitates best (its #14 figures were measured on it). ``fetch`` runs
-#: the default (evolved) trot: with the default reflexes it turns and brakes as reliably.
+#: rhythm the spiking actor imitates best (its #14 figures were measured on it). ``fetch`` and the
+#: Gymnasium envs run the default (evolved) trot, which turns harder (+-120 deg/s at full steering).
 MANEUVERING_VARIANT = "handtuned"
 #: The variant of the trot that terrain caution walks in (:mod:`spinalcpg.brainstem.caution`).
 CAREFUL_VARIANT = "careful"
