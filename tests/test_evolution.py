@@ -223,6 +223,29 @@ def test_terrain_layouts_are_picked_by_the_seed_modulo_the_runs_layouts():
     assert EvolutionSettings("go2", "trot").layouts == TERRAIN_LAYOUTS
 
 
+def test_careful_of_evolves_the_careful_gait_behind_terrain_caution(tmp_path):
+    from spinalcpg.evolution.fitness import RolloutTask, evaluate_genome
+    from spinalcpg.presets import careful_config, preset_path
+
+    fast, meta = default_config("go2", "trot")
+    careful = careful_config("go2")
+    genome = make_genome("go2", careful, meta["body_profile"], profile_genes=False)
+    conditions = EvolutionSettings("go2", "trot", reflexes="default").rollout_conditions()  # flat ground
+    task = RolloutTask("go2", genome, 8.0, 0.5, FitnessWeights(), conditions, fast_config=fast)
+    (_, behind_caution), = evaluate_genome(task, genome.initial(), (3,))
+    (_, careful_alone), = evaluate_genome(dataclasses.replace(task, fast_config=None), genome.initial(), (3,))
+    fast_genome = make_genome("go2", fast, meta["body_profile"], profile_genes=False)
+    (_, fast_alone), = evaluate_genome(dataclasses.replace(task, genome=fast_genome, fast_config=None),
+                                       fast_genome.initial(), (3,))
+    # the walk starts in the genome's (careful) gait and goes over to the fast trot on calm ground
+    assert careful_alone["distance_m"] < behind_caution["distance_m"] < fast_alone["distance_m"]
+    settings = EvolutionSettings("go2", "trot", careful_of=str(preset_path("go2", "trot")), seconds=2.0, seeds=1,
+                                 popsize=2)
+    with pytest.raises(ValueError, match="careful_of"):  # a careful gait cannot change the body
+        evolve(settings, make_genome("go2", careful, meta["body_profile"]), SerialBackend(),
+               tmp_path / "c.json", tmp_path / "c.ckpt", budget=Budget(1), progress=False)
+
+
 def test_a_gait_weight_scores_the_footfalls_against_the_configs_offsets():
     from spinalcpg.evolution.fitness import RolloutTask, evaluate_genome
 

@@ -70,6 +70,10 @@ def add_parser(sub) -> None:
                         "friction:MU, payload:KG, delay:S, steering:X, joined by + (default: flat)")
     e.add_argument("--reflexes", default="none", metavar="LIST",
                    help="reflexes of every rollout: none (default), default, all, or names")
+    e.add_argument("--careful-of", default=None, metavar="FILE",
+                   help="evolve the careful gait of terrain caution for the gait in FILE (e.g. the shipped "
+                        "go2_trot.json): every rollout walks FILE with caution and the genome as its careful gait, "
+                        "as spinalcpg walk does; needs --no-profile (the base: --config, e.g. go2_trot-careful.json)")
     e.add_argument("--layouts", type=int, default=TERRAIN_LAYOUTS,
                    help=f"random terrains are laid out in this many ways, picked by each rollout's seed "
                         f"(default {TERRAIN_LAYOUTS}; more fit fewer layouts' quirks, each new one costs a compile)")
@@ -104,7 +108,8 @@ def run(args) -> int:
                          joint_scales=args.joint_scales, offsets=args.offsets)
     weights = FitnessWeights(args.w_fall, args.w_drift, args.w_heading, args.w_cot, args.cot_target, args.w_gait)
     settings = EvolutionSettings(args.robot, gait, args.seconds, args.seeds, args.popsize, args.sigma, args.seed,
-                                 args.perturbation, weights, tuple(args.conditions), args.reflexes, args.layouts)
+                                 args.perturbation, weights, tuple(args.conditions), args.reflexes, args.layouts,
+                                 args.careful_of)
     budget = Budget(args.generations, args.minutes)
     checkpoint = args.checkpoint
     backend = make_backend(args.backend, args.workers, args.address)

@@ -33,6 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.evolution.genome import Genome
 from spinalcpg.scenes import Scene
@@ -110,6 +111,9 @@ class RolloutTask:
         conditions: every seed runs once under each (default: flat ground, no reflexes).
         layouts: random terrains are laid out in this many ways, picked by the rollout's seed (>= 1;
             default :data:`TERRAIN_LAYOUTS`).
+        fast_config: None (default), or the gait whose *careful* gait the genome is: every rollout then
+            walks ``fast_config`` with terrain caution (:mod:`spinalcpg.brainstem.caution`) and the
+            decoded config as its careful gait, as ``spinalcpg walk`` walks the default trot.
     """
 
     robot: str
@@ -119,6 +123,7 @@ class RolloutTask:
     weights: FitnessWeights
     conditions: tuple[Conditions, ...] = PLAIN
     layouts: int = TERRAIN_LAYOUTS
+    fast_config: SpinalCPGConfig | None = None
 
 
 def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) -> list[tuple[float, dict | None]]:
@@ -135,13 +140,16 @@ def evaluate_genome(task: RolloutTask, x: np.ndarray, seeds: tuple[int, ...]) ->
         first = _make_body(task.robot, profile, _scene(*runs[0], task.layouts))
     except ValueError:
         return [(INVALID_SCORE, None)] * len(runs)
+    careful = None
+    if task.fast_config is not None:  # the genome is the careful gait of the fast one
+        config, careful = task.fast_config, config
     cpg = SpinalCPG(first.n_commands, first.joints_per_leg, config)  # every rollout resets it
     out = []
     for k, (seed, conditions) in enumerate(runs):
         # one body at a time: each holds its own copy of a scene model (tens of MB on a terrain)
         body = first if k == 0 else _make_body(task.robot, profile, _scene(seed, conditions, task.layouts))
         result = run_walk(body, cpg, conditions, task.seconds, seed, perturbation=task.perturbation,
-                          stop_on_fall=True, record=task.weights.gait > 0.0)
+                          stop_on_fall=True, record=task.weights.gait > 0.0, careful=careful)
         metrics = result.to_dict()
         if result.trace is not None:
             metrics["footfall_lag_error"] = _footfall_lag_error(result.trace, config.phase_offsets)

@@ -116,6 +116,11 @@ class Genome:
     def size(self) -> int:
         return len(self.genes)
 
+    @property
+    def searches_profile(self) -> bool:
+        """Whether any gene changes the body profile (PD gains, joint scales)."""
+        return any(g.target == "profile" for g in self.genes)
+
     def initial(self) -> np.ndarray:
         """The base config and profile as a normalised vector (clipped into the bounds)."""
         values = []

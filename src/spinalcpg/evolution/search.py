@@ -37,7 +37,8 @@ import cma
 import numpy as np
 
 from spinalcpg.atomic import write_json_atomic
-from spinalcpg.cpg.io import save_cpg_config
+from spinalcpg.cpg.config import SpinalCPGConfig
+from spinalcpg.cpg.io import load_cpg_config, save_cpg_config
 from spinalcpg.evolution.checkpoint import RunState, checkpoint_doc, read_checkpoint, restore_cma
 from spinalcpg.evolution.fitness import TERRAIN_LAYOUTS, FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
 from spinalcpg.evolution.genome import Genome
@@ -63,6 +64,10 @@ class EvolutionSettings:
         reflexes: the reflexes of every rollout (``none``, ``default``, ``all`` or names). Default none.
         layouts: random terrains are laid out in this many ways, picked by each rollout's seed, >= 1.
             Default :data:`~spinalcpg.evolution.fitness.TERRAIN_LAYOUTS` (4).
+        careful_of: None (default), or the path of a cpg_config.json whose careful gait is evolved: every
+            rollout walks that config with terrain caution and the genome's config as its careful gait
+            (:attr:`~spinalcpg.evolution.fitness.RolloutTask.fast_config`); the body profile is the
+            fast gait's, so the genome must not search it.
     """
 
     robot: str
@@ -77,6 +82,7 @@ class EvolutionSettings:
     conditions: tuple[str, ...] = ("flat",)
     reflexes: str = "none"
     layouts: int = TERRAIN_LAYOUTS
+    careful_of: str | None = None
 
     def __post_init__(self) -> None:
         object.__setattr__(self, "conditions", tuple(self.conditions))
@@ -152,7 +158,7 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
         ValueError: resuming from a missing or mismatched checkpoint.
     """
     task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights,
-                       settings.rollout_conditions(), settings.layouts)
+                       settings.rollout_conditions(), settings.layouts, _fast_config(settings, genome))
     identity = _identity(settings, genome)
     if resume:  # every field is checked before the fresh strategy takes the numbers
         fields, random_state, state = read_checkpoint(Path(checkpoint), identity, genome.size, settings.popsize)
@@ -209,12 +215,24 @@ def _should_stop(es, state: RunState, budget: Budget, started: float) -> bool:
     return bool(stop)
 
 
+def _fast_config(settings: EvolutionSettings, genome: Genome) -> SpinalCPGConfig | None:
+    """The fast gait of ``settings.careful_of`` (None without it); ValueError if the genome searches the body."""
+    if settings.careful_of is None:
+        return None
+    if genome.searches_profile:
+        raise ValueError("careful_of: a careful gait walks the fast gait's body, so the genome must not search "
+                         "the body profile (--no-profile)")
+    return load_cpg_config(settings.careful_of)[0]
+
+
 def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
-    """What a checkpoint must match to be resumed, as JSON (the default ``layouts`` is left out, so that
-    checkpoints written before the setting existed still resume)."""
+    """What a checkpoint must match to be resumed, as JSON (the default ``layouts`` and ``careful_of`` are
+    left out, so that checkpoints written before those settings existed still resume)."""
     fields = settings.to_dict()
     if fields["layouts"] == TERRAIN_LAYOUTS:
         del fields["layouts"]
+    if fields["careful_of"] is None:
+        del fields["careful_of"]
     return json.loads(json.dumps({
         "settings": fields,
         "genes": [dataclasses.asdict(g) for g in genome.genes],
