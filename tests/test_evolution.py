@@ -244,6 +244,10 @@ def test_careful_of_evolves_the_careful_gait_behind_terrain_caution(tmp_path):
     with pytest.raises(ValueError, match="careful_of"):  # a careful gait cannot change the body
         evolve(settings, make_genome("go2", careful, meta["body_profile"]), SerialBackend(),
                tmp_path / "c.json", tmp_path / "c.ckpt", budget=Budget(1), progress=False)
+    other_body = {**meta["body_profile"], "kd": [1.0, 1.0, 1.0]}  # not the body the fast trot was tuned on
+    with pytest.raises(ValueError, match="another body profile"):
+        evolve(settings, make_genome("go2", careful, other_body, profile_genes=False), SerialBackend(),
+               tmp_path / "c.json", tmp_path / "c.ckpt", budget=Budget(1), progress=False)
 
 
 def test_a_gait_weight_scores_the_footfalls_against_the_configs_offsets():

@@ -157,9 +157,10 @@ def evolve(settings: EvolutionSettings, genome: Genome, backend, out: str | Path
     Raises:
         ValueError: resuming from a missing or mismatched checkpoint.
     """
+    fast_config = _fast_config(settings, genome)
     task = RolloutTask(settings.robot, genome, settings.seconds, settings.perturbation, settings.weights,
-                       settings.rollout_conditions(), settings.layouts, _fast_config(settings, genome))
-    identity = _identity(settings, genome)
+                       settings.rollout_conditions(), settings.layouts, fast_config)
+    identity = _identity(settings, genome, fast_config)
     if resume:  # every field is checked before the fresh strategy takes the numbers
         fields, random_state, state = read_checkpoint(Path(checkpoint), identity, genome.size, settings.popsize)
         es = _new_es(settings, genome, budget)
@@ -216,18 +217,25 @@ def _should_stop(es, state: RunState, budget: Budget, started: float) -> bool:
 
 
 def _fast_config(settings: EvolutionSettings, genome: Genome) -> SpinalCPGConfig | None:
-    """The fast gait of ``settings.careful_of`` (None without it); ValueError if the genome searches the body."""
+    """The fast gait of ``settings.careful_of`` (None without it); ValueError if the genome searches the body
+    or its body profile is not the one the fast gait's file was tuned on (one body walks both gaits)."""
     if settings.careful_of is None:
         return None
     if genome.searches_profile:
         raise ValueError("careful_of: a careful gait walks the fast gait's body, so the genome must not search "
                          "the body profile (--no-profile)")
-    return load_cpg_config(settings.careful_of)[0]
+    config, meta = load_cpg_config(settings.careful_of)
+    fast_profile = meta.get("body_profile") or {}
+    if any(genome.base_profile.get(name) != value for name, value in fast_profile.items()):
+        raise ValueError(f"careful_of: {settings.careful_of} was tuned on another body profile than the base "
+                         f"config's ({fast_profile} against {genome.base_profile})")
+    return config
 
 
-def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
+def _identity(settings: EvolutionSettings, genome: Genome, fast_config: SpinalCPGConfig | None) -> dict:
     """What a checkpoint must match to be resumed, as JSON (the default ``layouts`` and ``careful_of`` are
-    left out, so that checkpoints written before those settings existed still resume)."""
+    left out, so that checkpoints written before those settings existed still resume; with ``careful_of``,
+    the fast gait's config itself is part of it, not only its path)."""
     fields = settings.to_dict()
     if fields["layouts"] == TERRAIN_LAYOUTS:
         del fields["layouts"]
@@ -238,6 +246,7 @@ def _identity(settings: EvolutionSettings, genome: Genome) -> dict:
         "genes": [dataclasses.asdict(g) for g in genome.genes],
         "base_config": dataclasses.asdict(genome.base_config),
         "base_profile": genome.base_profile,
+        **({} if fast_config is None else {"fast_config": dataclasses.asdict(fast_config)}),
     }))
 
 
