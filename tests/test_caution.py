@@ -95,16 +95,18 @@ def test_a_turn_raises_the_thresholds():
     assert _run(turning, 1.1, 1.0, roll_rate=4.0)[-1] == CAREFUL_GAIT
 
 
-def test_a_descent_slows_the_stride_and_a_climb_or_level_ground_does_not():
-    gains = CautionGains(calm_s=0.0, settle_s=0.0)
-    def last_drive(pitch: float, cadence: float = gains.descent_cadence) -> Drive:
-        caution = TerrainCaution("trot", DT, Drive(freq_scale=1.2), CautionGains(calm_s=0.0, settle_s=0.0,
-                                                                                descent_cadence=cadence))
+def test_a_descent_slows_the_stride_a_climb_quickens_it_and_level_ground_leaves_it():
+    def last_drive(pitch: float, **gains) -> Drive:
+        caution = TerrainCaution("trot", DT, Drive(freq_scale=1.2), CautionGains(calm_s=0.0, settle_s=0.0, **gains))
         return [caution(_state(i * DT, pitch=pitch)) for i in range(100)][-1]
-    assert last_drive(0.2).freq_scale == pytest.approx(1.2 * 0.85)  # nose down (+): a descent
-    assert last_drive(-0.2).freq_scale == 1.2 and last_drive(0.0).freq_scale == 1.2
-    assert last_drive(0.1).freq_scale == 1.2  # below descent_pitch_rad (0.12)
-    assert last_drive(0.2, cadence=1.0).freq_scale == 1.2  # the brake off
+    defaults = CautionGains()
+    assert last_drive(0.2).freq_scale == pytest.approx(1.2 * defaults.descent_cadence)  # nose down (+): a descent
+    assert last_drive(-0.2).freq_scale == pytest.approx(1.2 * defaults.climb_cadence)  # nose up (-): a climb
+    assert defaults.descent_cadence < 1.0 < defaults.climb_cadence
+    assert last_drive(0.0).freq_scale == 1.2
+    assert last_drive(0.1).freq_scale == 1.2 and last_drive(-0.1).freq_scale == 1.2  # below the 0.12 rad thresholds
+    assert last_drive(0.2, descent_cadence=1.0).freq_scale == 1.2  # the brake off
+    assert last_drive(-0.2, climb_cadence=1.0).freq_scale == 1.2  # the climb cadence off
 
 
 def test_the_wrapped_controller_is_reset_and_called():

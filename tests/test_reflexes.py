@@ -17,7 +17,7 @@ from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture, PostureGains
 from spinalcpg.reflexes.righting import Righting, RightingGains, RightingPose
 from spinalcpg.reflexes.stumble import Stumble
-from spinalcpg.reflexes.support import Support
+from spinalcpg.reflexes.support import Support, SupportGains
 from spinalcpg.reflexes.sway import Sway, SwayGains
 from spinalcpg.sim.loop import Signals
 
@@ -306,6 +306,21 @@ def test_support_lengthens_the_legs_under_load_and_leans_into_a_slope():
     for _ in range(300):
         reflex(uphill)
     assert np.all(_legs(uphill.command, 1) > 0.1)  # feet rearward: the trunk leans forward
+
+
+def test_support_leans_further_in_only_beyond_the_climb_pitch():
+    def lean(pitch: float, **gains) -> np.ndarray:
+        reflex = Support(_walker(), SupportGains(**gains))
+        for _ in range(300):  # the low-passed pitch settles; a fresh command each step
+            signals = _signals(pitch=pitch)
+            reflex(signals)
+        return _legs(signals.command, 1)
+    steep, gentle = -0.3, -0.1
+    # gentle: below climb_pitch_rad (0.12) the climb lean adds nothing
+    np.testing.assert_allclose(lean(gentle), lean(gentle, climb_lean_gain=0.0))
+    extra = lean(steep) - lean(steep, climb_lean_gain=0.0)  # steep: 1.7 x (0.3 - 0.12) further rearward
+    np.testing.assert_allclose(extra, SupportGains().climb_lean_gain * (0.3 - 0.12), rtol=0.05)
+    assert np.all(lean(0.3) == lean(0.3, climb_lean_gain=0.0))  # a descent: no climb lean
 
 
 def _sway(**gains) -> Sway:

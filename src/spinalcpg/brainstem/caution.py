@@ -49,6 +49,15 @@ longer by 10 % instead did as well (40 of 40, 1.39 and 1.56 m/s). No other condi
 table moves the trigger (seeds 0-9: the same survivals and speeds on flat ground, boxes, rough ground,
 kicks, friction, the climb and the payload).
 
+**Climb cadence.** On a climb the stride is quickened: while the low-passed pitch is nose up by more
+than ``climb_pitch_rad`` (0.12 rad) the drive's frequency is multiplied by ``climb_cadence`` (1.4), in
+either gait (the :mod:`~spinalcpg.reflexes.support` reflex of the careful gait leans the trunk further
+into the hill at the same pitch). Measured on the Go2's 15 deg climb (default reflexes, seeds 0-9, 20 s;
+the careful trot walks it, and the robot's low-passed pitch there is about -0.30 rad): 0.72 m/s without;
+cadence 1.2 / 1.35 / 1.4 / 1.5 / 1.65 alone 0.90 / 1.19 / 1.20 / 1.14 / 1.09 m/s (a larger amplitude
+instead, x 1.15 or 1.3, fell in 5 and 7 of 10); with the climb lean 1.39 m/s (seeds 10-19, after the
+choice: 1.38 against 0.73), 55 % of the flat speed.
+
 Measured on the Go2 (seeds 0-7, 20 s): on flat ground the default trot (2.56 m/s) and the
 careful one both rock the trunk at 0.67 rad/s RMS, tilt under 1.5 deg; on boxes,
 rough ground, slopes of 15 deg and friction 0.3 or 1.5 the fast trot passes 3.5 rad/s
@@ -103,6 +112,9 @@ class CautionGains:
         descent_pitch_rad: low-passed nose-down pitch above which the descent brake acts [rad, (0, 1.5]];
             default 0.12.
         descent_cadence: the drive's frequency factor on a descent [-, (0, 1]]; default 0.85 (1: no brake).
+        climb_pitch_rad: low-passed nose-up pitch above which the climb cadence acts [rad, (0, 1.5]];
+            default 0.12.
+        climb_cadence: the drive's frequency factor on a climb [-, [1, 3]]; default 1.4 (1: none).
         support_feet: low-passed count of feet in contact below which the fast gait is given up [feet, [0, 4]];
             default 1.45 (0: no support cue).
         support_tau_s: the count's low-pass time constant [s, (0, 5]]; default 0.5.
@@ -118,6 +130,8 @@ class CautionGains:
     steering_relief: float = param(1.5, "-", 0.0, 10.0, "thresholds raised per unit |steering|")
     descent_pitch_rad: float = param(0.12, "rad", 0.0, 1.5, "nose-down pitch of a descent", open_low=True)
     descent_cadence: float = param(0.85, "-", 0.0, 1.0, "frequency factor on a descent", open_low=True)
+    climb_pitch_rad: float = param(0.12, "rad", 0.0, 1.5, "nose-up pitch of a climb", open_low=True)
+    climb_cadence: float = param(1.4, "-", 1.0, 3.0, "frequency factor on a climb")
     support_feet: float = param(1.45, "feet", 0.0, 4.0, "loaded feet below which the fast gait is given up")
     support_tau_s: float = param(0.5, "s", 0.0, 5.0, "low-pass time constant of the loaded feet", open_low=True)
 
@@ -185,4 +199,6 @@ class TerrainCaution:
         gait = CAREFUL_GAIT if self.careful else (drive.gait or self.home_gait)
         if self.pitch > g.descent_pitch_rad:  # a descent: a slower stride
             return dataclasses.replace(drive, gait=gait, freq_scale=drive.freq_scale * g.descent_cadence)
+        if self.pitch < -g.climb_pitch_rad:  # a climb: a quicker one
+            return dataclasses.replace(drive, gait=gait, freq_scale=drive.freq_scale * g.climb_cadence)
         return drive if gait == drive.gait else dataclasses.replace(drive, gait=gait)

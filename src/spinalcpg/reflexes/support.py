@@ -11,7 +11,16 @@ sustained negative pitch is an uphill). Each step::
 
     length_i += -load_gain x clip(rho - 1, 0, 1)          (every leg longer under load)
     swing_i  += -lean_gain x p                            (uphill: feet rearward, the trunk leans in)
+    swing_i  += climb_lean_gain x max(-p - climb_pitch_rad, 0)   (a steep climb: leaning in further)
     swing command of a leg in stance x (1 + push_gain x max(-p, 0))   (uphill: a longer stance push)
+
+The climb lean (``climb_lean_gain`` beyond ``climb_pitch_rad``) acts only on a steep climb, with the
+climb cadence of :mod:`~spinalcpg.brainstem.caution`: on the Go2's 15 deg climb (seeds 0-9, 20 s, the
+careful trot with the cadence) ``lean_gain`` 0.5 / 1.0 / 1.5 / 2.0 everywhere climbed at 1.20 / 1.36 /
+1.39 / 1.34 m/s, but 1.0 and 1.5 everywhere cost the boxes with a 40 ms delay (6 and 9 of 10, against
+10) and speed on the boxes (0.18 and 0.31 m/s against 0.48), whose low-passed pitch stays within
+-0.11 .. +0.07 rad; beyond 0.12 rad, 1.7 (as much lean as 1.5 at the climb's -0.30 rad) climbs at 1.39
+and leaves every other row of the table as it was. (A harder push, ``push_gain`` 3, climbed slower: 1.08.)
 """
 
 from __future__ import annotations
@@ -34,12 +43,17 @@ class SupportGains:
         load_gain: leg lengthening per unit of excess load [-, [0, 1]]; default 0.2.
         lean_gain: swing offset per rad of sustained pitch [1/rad, [0, 3]]; default 0.5.
         push_gain: stance-push increase per rad of uphill pitch [1/rad, [0, 5]]; default 1.5.
+        climb_pitch_rad: uphill pitch beyond which the climb lean acts [rad, [0, 1.5]]; default 0.12.
+        climb_lean_gain: further swing offset per rad of uphill pitch beyond ``climb_pitch_rad``
+            [1/rad, [0, 5]]; default 1.7.
     """
 
     tau_s: float = param(0.5, "s", 0.0, 10.0, "low-pass time constant", open_low=True)
     load_gain: float = param(0.2, "-", 0.0, 1.0, "leg lengthening per unit excess load")
     lean_gain: float = param(0.5, "1/rad", 0.0, 3.0, "swing offset per rad of pitch")
     push_gain: float = param(1.5, "1/rad", 0.0, 5.0, "stance push per rad of uphill pitch")
+    climb_pitch_rad: float = param(0.12, "rad", 0.0, 1.5, "uphill pitch beyond which the climb lean acts")
+    climb_lean_gain: float = param(1.7, "1/rad", 0.0, 5.0, "further lean per rad of uphill pitch beyond it")
 
     def __post_init__(self) -> None:
         check_fields(self)
@@ -72,5 +86,5 @@ class Support(Reflex):
         if uphill > 0.0:
             stance = w.in_stance(w.cpg.phases)
             command[self._swing] *= np.where(stance, 1.0 + g.push_gain * uphill, 1.0)
-        command[self._swing] -= g.lean_gain * self.pitch
+        command[self._swing] -= g.lean_gain * self.pitch - g.climb_lean_gain * max(uphill - g.climb_pitch_rad, 0.0)
         signals.command = command
