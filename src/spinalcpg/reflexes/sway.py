@@ -50,9 +50,18 @@ the ground: the robot vaults over it, side and nose down, within 0.4 s.
 
 Gains were tuned (CMA-ES, seeds 0-4 and 9 of the default Go2 trot and 0-1 of the
 robust one under 1.5 m/s kicks, then checked on seeds 10-19). Once on, the Go2's
-trot changes into a slower one that rocks from side to side (roll rate about 4 rad/s)
-and so keeps the reflex on: a push leaves the robot walking guarded (1.67 m/s, cost of
-transport 4.4, instead of 2.56 and 0.88 on the default trot).
+trot changes into a slower one that shakes the trunk in roll (about 4 rad/s) and so keeps
+the reflex on: a push leaves the robot walking guarded (1.67 m/s, cost of transport 4.4,
+instead of 2.56 and 0.88 on the default trot). The shaking is the reflex's own loop
+chattering at the control rate (``python benchmarks/bench_sway_chatter.py``, 2026-12-24, the Go2's
+default walk, seeds 0-9 x 20 s): under kicks the roll rate changes sign at 0.87 of the control
+steps (100 Hz; 0.09 on flat ground, where the reflex never acts) and on 0.85 of them the abduction
+correction lies beyond anything posture commands (on seed 0 at the reflex's limit, +-1, with
+alternating sign); among 6 cm boxes 0.95 and 0.93. Its roll-rate loop runs above its stability
+limit, as a sliding-mode controller does, and the chatter is what holds the trunk: all four gains
+at 0.25 of these chatter as much and keep every kick (10/10); at 0.15 or 0.1 the loop is quiet
+under kicks (0.09 sign changes) and the robot falls to each (0/10). The hip motors of a real
+robot may not follow it; a quiet push reflex that still catches the kicks is not found yet.
 
 A roll-over is no push: once the robot is down (up-axis z below ``fallen_up_z``) the reflex is off
 until it has stood upright (above ``upright_up_z``) for ``upright_settle_s``; a tilt short of a fall
