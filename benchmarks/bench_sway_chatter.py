@@ -17,7 +17,6 @@ from __future__ import annotations
 
 import argparse
 import dataclasses
-from dataclasses import replace
 
 import numpy as np
 
@@ -40,7 +39,7 @@ BEYOND_POSTURE = PostureGains().limit + 0.05
 def measure(condition: str, scale: float, seed: int, seconds: float) -> tuple[bool, float, float]:
     """``(no fall, sign changes of the roll rate per step, share of steps beyond posture's reach)`` of one walk."""
     row = CONDITIONS[CONDITION_NAMES.index(condition)]
-    conditions = replace(row.conditions, reflexes=DEFAULT_REFLEXES, caution=True)
+    conditions = dataclasses.replace(row.conditions, reflexes=DEFAULT_REFLEXES, caution=True)
     defaults = SwayGains()
     gains = dataclasses.replace(defaults, **{k: scale * getattr(defaults, k) for k in SCALED_GAINS})
     body, cpg, _ = walker_for("go2", conditions, seed)
