@@ -67,6 +67,25 @@ def test_the_guard_trips_on_each_condition_and_not_on_a_trot():
     assert set(TRIPS) == {"tilt", "sink", "spin", "slow"}
 
 
+def test_spin_needs_a_turn_that_lasts_two_steps_not_the_sway_reflexes_chatter():
+    guard = ProbeGuard(GuardThresholds(), HEIGHT, V_CPG, DT)
+    rates = np.array([4.5, 4.0])  # 6.0 rad/s, beyond max_tilt_rate_rps
+    assert guard.check(_state(rates=tuple(-0.5 * rates)), V_CPG) is None  # the chatter building up
+    for k in range(200):  # the reading alternating in sign every control step
+        assert guard.check(_state(k * DT, rates=tuple(rates * (-1) ** k)), V_CPG) is None
+    assert guard.check(_state(2.0, rates=tuple(rates * -1)), V_CPG) == "spin"  # the same sign twice
+
+
+def test_a_new_reference_speed_moves_the_slow_trip_and_the_score():
+    gate = _fast_gate()
+    gate.set_reference_speed(0.5 * V_CPG)  # a start from which the CPG itself walks at half speed
+    log = _walk(gate, 0.5, 30.0)  # the actor walks at half the plant's speed
+    assert gate.failed == 0 and gate.competence > 0.9  # as fast as the CPG from here: full marks
+    assert log[-1][3] < CompetenceGate().w_start
+    with pytest.raises(ValueError, match="reference_speed_mps"):
+        gate.set_reference_speed(0.0)
+
+
 @pytest.mark.parametrize("reason", sorted(TRIPPING))
 @pytest.mark.parametrize("when", ["hold", "wait"])
 def test_a_trip_returns_control_to_the_cpg_within_one_step(reason, when):

@@ -7,7 +7,8 @@ While an actor holds part of the control (the blend weight of the CPG below 1),
 * ``tilt``: ``|roll|`` or ``|pitch|`` (IMU attitude) above ``max_tilt_rad``;
 * ``sink``: trunk height above the ground below ``min_height_fraction`` x standing height;
 * ``spin``: the trunk's roll-pitch rate (gyroscope, the norm of the two) above
-  ``max_tilt_rate_rps``, or ``|yaw rate|`` above ``max_yaw_rate_rps``;
+  ``max_tilt_rate_rps`` while the mean of this step's and the last step's readings is above
+  half of it (the trunk still turning the same way), or ``|yaw rate|`` above ``max_yaw_rate_rps``;
 * ``slow`` (in a probe only, see ``check``: speed is what a probe measures, not a danger): the forward
   speed, smoothed with time constant ``speed_tau_s``, below ``min_speed_fraction`` x the
   reference speed (the CPG's own), once ``speed_grace_s`` have passed since the guard was
@@ -22,7 +23,14 @@ All thresholds are well outside the Go2 trot's own excursions
 (hand-tuned trot, 10 s, seed 0: ``|roll|``, ``|pitch|`` <= 0.09 rad, roll-pitch
 rates <= 2.2 rad/s, ``|yaw rate|`` <= 1.0 rad/s, height >= 0.90 x standing) and
 well inside a fall (:mod:`spinalcpg.bodies.falls`: up_z < 0.3, about 1.27 rad of
-tilt, or height < 0.45 x standing).
+tilt, or height < 0.45 x standing). The two-step mean is what keeps ``spin``
+outside the walk of the evolved default trot with the default reflexes: once the
+``sway`` reflex is on, its loop makes the roll rate alternate in sign at the control
+rate (:mod:`spinalcpg.reflexes.sway`), and the gyroscope's reading alone reaches
+6.1 rad/s from 6 of seeds 0-19 (20 s, heading held; 1.8 without reflexes), where the
+two-step mean stays at or below 2.1 rad/s; on the reading alone that walk, with a copy
+of the CPG as the actor, tripped ``spin`` once or twice in each of 10 runs of 20k steps
+(seeds 0-9), and none with the mean.
 """
 
 from __future__ import annotations
@@ -80,18 +88,23 @@ class ProbeGuard:
         if not isinstance(thresholds, GuardThresholds):
             raise ValueError(f"thresholds must be GuardThresholds, got {type(thresholds).__name__}")
         check_number("standing_height", standing_height, 0.0, 100.0, open_low=True, unit="m")
-        check_number("reference_speed_mps", reference_speed_mps, 0.0, 1e3, open_low=True, unit="m/s")
         check_number("control_dt", control_dt, 0.0, 1.0, open_low=True, unit="s")
         self.thresholds = thresholds
         self.min_height = thresholds.min_height_fraction * float(standing_height)
-        self.min_speed = thresholds.min_speed_fraction * float(reference_speed_mps)
+        self.set_reference_speed(reference_speed_mps)
         self.control_dt = float(control_dt)
         self._k_speed = 1.0 - math.exp(-control_dt / thresholds.speed_tau_s)
         self.reset()
 
+    def set_reference_speed(self, reference_speed_mps: float) -> None:
+        """The CPG's own forward speed (m/s, > 0) that ``slow`` is measured against, from now on."""
+        check_number("reference_speed_mps", reference_speed_mps, 0.0, 1e3, open_low=True, unit="m/s")
+        self.min_speed = self.thresholds.min_speed_fraction * float(reference_speed_mps)
+
     def reset(self) -> None:
         """Forget the smoothed speed (the body was reset); arms the guard."""
         self.speed = None
+        self._tilt_rates: tuple[float, float] | None = None  # the last step's roll and pitch rates (rad/s)
         self.arm()
 
     def arm(self) -> None:
@@ -104,12 +117,16 @@ class ProbeGuard:
         t = self.thresholds
         self.speed = speed_mps if self.speed is None else self.speed + self._k_speed * (speed_mps - self.speed)
         self._since_armed += self.control_dt
+        wx, wy, _ = state.angular_velocity
+        wx_last, wy_last = self._tilt_rates or (wx, wy)
+        self._tilt_rates = (wx, wy)
         if abs(state.roll) > t.max_tilt_rad or abs(state.pitch) > t.max_tilt_rad:
             return "tilt"
         if state.height < self.min_height:
             return "sink"
-        wx, wy, _ = state.angular_velocity
-        if math.hypot(wx, wy) > t.max_tilt_rate_rps or abs(state.yaw_rate) > t.max_yaw_rate_rps:
+        if ((math.hypot(wx, wy) > t.max_tilt_rate_rps
+             and math.hypot(wx + wx_last, wy + wy_last) > t.max_tilt_rate_rps)
+                or abs(state.yaw_rate) > t.max_yaw_rate_rps):
             return "spin"
         if probing and self._since_armed >= t.speed_grace_s and self.speed < self.min_speed:
             return "slow"

@@ -42,7 +42,12 @@ CPG in a probe, and control comes back to a CPG already in step with the legs.
 
 **Competence** is the actor's score in its probes, against the CPG's own
 forward speed on the same robot, seed and heading control (``reference_speed_mps``,
-:func:`~spinalcpg.sim.calibration.cpg_only_speed`). A probe's score, over its hold
+:func:`~spinalcpg.sim.calibration.cpg_only_speed`); :meth:`ProbeGate.set_reference_speed`
+replaces it for each episode with the CPG's speed from that episode's start (what
+:func:`~spinalcpg.learning.run.run_learning` does: a start can leave the CPG itself walking
+slower, e.g. the Go2's default trot at 1.7-1.9 m/s instead of 2.55 from 3 of seeds 0-11, its
+``sway`` reflex latched, and against one reference for all its probes there scored a copy of the
+CPG 0.6). A probe's score, over its hold
 after the first ``settle_s``, is
 
     q = clip((v / v_cpg - speed_zero) / (speed_full - speed_zero), 0, 1) x mean upright_score(up_z)
@@ -212,6 +217,12 @@ class ProbeGate:
     @property
     def cpg_weight(self) -> float:
         return self.gate.weight
+
+    def set_reference_speed(self, reference_speed_mps: float) -> None:
+        """The CPG's own forward speed (m/s, > 0) the probes are scored against and the slow guard
+        trips below a fraction of, from now on (e.g. the CPG alone from the coming episode's start)."""
+        self.guard.set_reference_speed(reference_speed_mps)
+        self.reference_speed_mps = float(reference_speed_mps)
 
     @property
     def target_speed_mps(self) -> float:

@@ -14,11 +14,12 @@ at its end); the per-window history (1 s) gives the curve.
 The final figures cover the last ``final_steps`` control steps (50k, or the
 last third of shorter runs): the CPG weight at the end, falls, and the mean
 trunk velocity along its heading as a fraction of the CPG-only speed measured
-the same way (:func:`~spinalcpg.sim.calibration.cpg_only_speed`, seed of the run).
+the same way (:func:`~spinalcpg.sim.calibration.cpg_only_speed`: 10 s of the CPG alone
+from each row's start, its seed), averaged over the rows.
 
 Two rules set the actor's competence (``gate``): ``"probe"`` (default,
 :class:`~spinalcpg.gating.probe.ProbeGate`: the actor's walking in guarded probes of
-control, against that CPG-only speed) and ``"agreement"`` (the earlier rule,
+control, each row's against the CPG-only speed from that row's start) and ``"agreement"`` (the earlier rule,
 :class:`~spinalcpg.gating.actor_gate.ActorGate`: how well the actor's command predicts
 the command sent). Actors: :data:`ACTORS`, or ``"gait:FILE"``, a second CPG running the
 config ``FILE`` (:class:`~spinalcpg.actors.gait.GaitActor`, steered by its own
@@ -153,8 +154,8 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
         actor: a name from :data:`ACTORS`, ``"gait:FILE"``, or an :class:`Actor`.
         steps: control steps, >= rows and >= one evidence window of the gate (1 s of control
             steps; rounded down to a multiple of ``rows``).
-        seed: seeds the rollouts (row ``i`` uses ``seed + i``), the CPG-only speed
-            measurement and the actor.
+        seed: seeds the rollouts (row ``i`` uses ``seed + i``, as does its CPG-only speed
+            measurement) and the actor.
         gate: the competence rule, one of :data:`GATES` (default ``"probe"``).
         perturbation: start perturbation 0..1 of every (re)start.
         gait, config_path, variant: the CPG configuration (see ``spinalcpg walk``).
@@ -184,11 +185,13 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     agent = make_actor(actor, body.n_commands, body.control_dt, seed, body) if isinstance(actor, str) else actor
     name = actor if isinstance(actor, str) else type(actor).__name__
     stages = make_reflexes(reflexes, body, cpg)
-    cpg_speed = cpg_only_speed(body, cpg, seed, perturbation, reflexes=stages)
-    rule = gate
-    gate = make_gate(rule, cpg_speed, body)
-    gated = GatedMotor(agent, cpg, body, gate)
     per_row = int(steps) // rows
+    row_seconds = per_row * body.control_dt
+    # the CPG alone from each row's start: the probes' reference in that row
+    cpg_speeds = [cpg_only_speed(body, cpg, seed + i, perturbation, reflexes=stages) for i in range(rows)]
+    rule = gate
+    gate = make_gate(rule, cpg_speeds[0], body)
+    gated = GatedMotor(agent, cpg, body, gate)
     bar = progress_bar(total=per_row * rows, desc=f"{body.name} learn ({name})", unit="step") if progress else None
     motor = _ProgressMotor(gated, gate, bar)
 
@@ -196,8 +199,10 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     wall0 = time.perf_counter()
     rng = np.random.default_rng(seed)
     for i in range(rows):
+        if rule == "probe":
+            gate.set_reference_speed(cpg_speeds[i])
         gated.new_episode(rng)
-        result = run_rollout(body, cpg, per_row * body.control_dt, seed + i, motor=motor,
+        result = run_rollout(body, cpg, row_seconds, seed + i, motor=motor,
                              descending=HeadingController(), reflexes=stages, perturbation=perturbation,
                              auto_reset=True, record=i == rows - 1)
         table.append(_row(i, per_row, result, gate))
@@ -213,7 +218,7 @@ def run_learning(robot: str = "go2", actor: str | Actor = "snn", steps: int = 15
     falls_before = next((h.falls for h in reversed(history) if h.step <= total - final_steps), 0)
     return LearningResult(
         robot=body.name, actor=name, gate=rule, seed=int(seed), steps=total, control_dt=body.control_dt,
-        cpg_speed_mps=cpg_speed, rows=table, history=history, final_steps=final_steps,
+        cpg_speed_mps=float(np.mean(cpg_speeds)), rows=table, history=history, final_steps=final_steps,
         final_cpg_weight=gate.cpg_weight, final_competence=gate.competence,
         final_falls=gate.falls - falls_before,
         final_speed_mps=float(np.mean([h.speed_mps for h in final])) if final else float("nan"),
