@@ -84,6 +84,9 @@ def test_a_new_reference_speed_moves_the_slow_trip_and_the_score():
     assert log[-1][3] < CompetenceGate().w_start
     with pytest.raises(ValueError, match="reference_speed_mps"):
         gate.set_reference_speed(0.0)
+    guard = ProbeGuard(GuardThresholds(), HEIGHT, V_CPG, DT)  # 0.3 x V_CPG trips slow against V_CPG ...
+    guard.set_reference_speed(0.5 * V_CPG)  # ... not against half of it (min_speed_fraction 0.5)
+    assert {guard.check(_state(), 0.3 * V_CPG) for _ in range(200)} == {None}
 
 
 @pytest.mark.parametrize("reason", sorted(TRIPPING))
