@@ -169,3 +169,26 @@ def test_bad_actor_commands_are_rejected():
         SpikingActor(12, 0.0123)
     with pytest.raises(ValueError, match="pool_size"):
         SpikingActorConfig(pool_size=0)
+
+
+def test_each_rollout_of_a_learning_run_is_scored_against_the_cpg_from_its_own_start(monkeypatch):
+    from spinalcpg.gating.probe import ProbeGate
+    from spinalcpg.learning import run
+
+    measured, set_to = [], []
+    real_speed, real_set = run.cpg_only_speed, ProbeGate.set_reference_speed
+
+    def spy(body, cpg, seed, perturbation, **kwargs):
+        measured.append((seed, real_speed(body, cpg, seed, perturbation, **kwargs)))
+        return measured[-1][1]
+
+    def spy_set(gate, speed):
+        set_to.append(speed)
+        real_set(gate, speed)
+
+    monkeypatch.setattr(run, "cpg_only_speed", spy)
+    monkeypatch.setattr(ProbeGate, "set_reference_speed", spy_set)
+    result = run.run_learning("go2", "zero", 300, 3, rows=3, progress=False)
+    assert [seed for seed, _ in measured] == [3, 4, 5]  # row i's start: seed + i
+    assert set_to == [speed for _, speed in measured]  # each row's probes against its own
+    assert result.cpg_speed_mps == pytest.approx(np.mean(set_to))
