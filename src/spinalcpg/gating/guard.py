@@ -54,7 +54,8 @@ class GuardThresholds:
         max_tilt_rad: largest |roll| or |pitch| [rad, (0, 1.2]]; default 0.3 (17 deg).
         min_height_fraction: lowest trunk height / standing height
             [-, [FALL_HEIGHT_FRACTION = 0.45, 1]]; default 0.8.
-        max_tilt_rate_rps: largest norm of the roll and pitch rates [rad/s, (0, 50]]; default 6.0.
+        max_tilt_rate_rps: largest norm of the roll and pitch rates [rad/s, (0, 50]]; default 6.0 (a trip
+            needs the mean of two steps' readings above half of it too: see the module docstring).
         max_yaw_rate_rps: largest |yaw rate| [rad/s, (0, 50]]; default 3.0.
         min_speed_fraction: lowest smoothed forward speed / reference speed [-, [0, 1]]; default 0.5.
         speed_tau_s: time constant of the speed smoothing [s, (0, 10]]; default 0.3.
