@@ -11,9 +11,14 @@ Reproduces the issue's figures and writes the learning curve (PNG) and the data 
 * ``--actor cpg-copy``: w reaches its floor (0.4) without falls.
 
 ``--actor-speed`` instead measures the spiking actor's act + learn rate on one core
-(CPU time, no physics).
+(CPU time, no physics). ``--imitation`` measures how well the spiking actor learns the command
+with the CPG in control (it acts on nothing; the heading held, ``--reflexes`` in the loop,
+``--steps`` control steps, auto-reset): the R^2 of its command against the CPG's over each
+5k-step window (1 = a perfect copy; it can be negative), and per joint of the front-left leg
+over the last one.
 
     python benchmarks/bench_handover.py --steps 150000 --seed 0 --out /tmp/handover
+    python benchmarks/bench_handover.py --imitation --default-config --reflexes default --steps 40000
 """
 
 from __future__ import annotations
@@ -60,6 +65,56 @@ def actor_speed(steps: int) -> float:
     return rate
 
 
+#: The imitation measurement's window (control steps).
+IMITATION_WINDOW = 5_000
+
+
+def imitation(steps: int, seed: int, variant: str | None, reflexes: str) -> list[float]:
+    """The spiking actor learning the CPG's command with the CPG in control (see the module doc):
+    prints and returns the R^2 of each window."""
+    from spinalcpg.actors.base import ActorObservation
+    from spinalcpg.actors.snn import SpikingActor, SpikingActorConfig
+    from spinalcpg.brainstem.heading import HeadingController
+    from spinalcpg.presets import build
+    from spinalcpg.reflexes import make_reflexes
+    from spinalcpg.sim.rollout import run_rollout
+
+    body, cpg, _ = build("go2", None, None, variant)
+    actor = SpikingActor(body.n_commands, body.control_dt, SpikingActorConfig(seed=seed))
+    pairs: list[tuple[np.ndarray, np.ndarray]] = []
+
+    class Learner:
+        """The motor stage: the actor acts and learns; the CPG's command goes to the body."""
+
+        def reset(self) -> None:
+            self.start_yaw = None
+            actor.reset()
+
+        def __call__(self, state, command):
+            if self.start_yaw is None:
+                self.start_yaw = state.yaw
+            obs = ActorObservation(state, cpg.phases, command, 1.0, body.standing_height, self.start_yaw)
+            pairs.append((actor.act(obs), command.copy()))
+            actor.learn(0.0, command)
+            return command
+
+    run_rollout(body, cpg, steps * body.control_dt, seed, motor=Learner(), descending=HeadingController(),
+                reflexes=make_reflexes(reflexes, body, cpg), auto_reset=True)
+    acts, commands = (np.array(x) for x in zip(*pairs, strict=True))
+
+    def r2(a: np.ndarray, c: np.ndarray, axis=None):
+        return 1.0 - ((a - c) ** 2).sum(axis=axis) / ((c - c.mean(axis=0)) ** 2).sum(axis=axis)
+
+    windows = [float(r2(acts[k:k + IMITATION_WINDOW], commands[k:k + IMITATION_WINDOW]))
+               for k in range(0, len(pairs) - IMITATION_WINDOW + 1, IMITATION_WINDOW)]
+    print(f"imitation: {body.name} {variant or 'default'} trot, reflexes {reflexes}, seed {seed}, {steps} steps")
+    print("  R^2 per 5k-step window: " + " ".join(f"{x:.3f}" for x in windows))
+    last = slice(-IMITATION_WINDOW, None)
+    print("  last window, front-left abduction, hip, knee: "
+          + " ".join(f"{x:.2f}" for x in r2(acts[last, :3], commands[last, :3], axis=0)))
+    return windows
+
+
 def main() -> int:
     p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     p.add_argument("--actor", default="snn", choices=ACTORS)
@@ -71,9 +126,18 @@ def main() -> int:
                    help="cpg_config.json (default: the shipped config `spinalcpg learn` uses, the 'handtuned' trot)")
     p.add_argument("--out", default="handover", help="output prefix: OUT.png and OUT.json (default handover)")
     p.add_argument("--actor-speed", action="store_true", help="only measure the spiking actor's speed")
+    p.add_argument("--imitation", action="store_true",
+                   help="only measure the spiking actor's imitation of the CPG in control (R^2)")
+    p.add_argument("--default-config", action="store_true",
+                   help="with --imitation: the evolved default trot (default: the hand-tuned one)")
+    p.add_argument("--reflexes", default="none", help="with --imitation: the reflexes in the loop (default none)")
     args = p.parse_args()
     if args.actor_speed:
         actor_speed(20_000)
+        return 0
+    if args.imitation:
+        imitation(args.steps, args.seed, None if args.default_config else maneuvering_variant(args.robot),
+                  args.reflexes)
         return 0
     print(f"bench_handover: {args.robot}, {args.actor}, {args.gate} gate, {args.steps} steps, seed {args.seed}, "
           f"config {args.config or 'shipped'}")

@@ -78,7 +78,7 @@ def _eligible_actor():
     """An actor with a known positive slow eligibility trace and no motor-error term."""
     actor = SpikingActor(12, 0.01, SpikingActorConfig(error_rate=0.0, reward_rate=1e-3,
                                                          reward_interval_s=0.01))
-    actor.traces[1] = 1.0
+    actor.trace[:] = 1.0
     actor.learn(1.0, np.zeros(12))  # sets the reward baseline to 1.0
     actor.weights[:] = 0.0
     return actor
@@ -97,7 +97,7 @@ def test_dopamine_changes_weights_in_the_sign_of_the_reward():
 
 def test_motor_error_moves_the_command_toward_the_executed_one():
     actor = SpikingActor(12, 0.01, SpikingActorConfig(reward_rate=0.0))
-    actor.traces[0] = 1.0
+    actor.x_elig[:] = 1.0  # every input just fired
     actor.command = np.zeros(12)
     motor = np.zeros(12)
     motor[3], motor[5] = 0.5, -0.5
@@ -106,6 +106,24 @@ def test_motor_error_moves_the_command_toward_the_executed_one():
     assert np.all(actor.weights[:, 3 * pool:4 * pool] > 0)
     assert np.all(actor.weights[:, 5 * pool:6 * pool] < 0)
     assert np.all(actor.weights[:, :3 * pool] == 0)
+
+
+def test_a_pool_silenced_by_its_weights_still_learns_from_the_motor_error(go2):
+    """The error term's eligibility is presynaptic (cerebellar): a pool driven silent, its command
+    at -1, is pulled back up by a positive error though it makes no spikes."""
+    actor = SpikingActor(12, 0.01, SpikingActorConfig(reward_rate=0.0, noise_std=0.0, weight_decay=0.0))
+    pool = actor.config.pool_size
+    actor.weights[:, 4 * pool:5 * pool] = -actor.config.w_max
+    obs = _obs(go2)
+    for _ in range(20):
+        command = actor.act(obs)
+    assert command[4] == -1.0 and not actor.rate[4 * pool:5 * pool].any()  # silent
+    before = actor.weights[:, 4 * pool:5 * pool].copy()
+    motor = command.copy()
+    motor[4] = 0.5
+    actor.learn(0.0, motor)
+    grown = actor.weights[:, 4 * pool:5 * pool] - before
+    assert grown.max() > 0 and grown.min() >= 0
 
 
 def test_spiking_actor_learns_the_walking_command(go2):

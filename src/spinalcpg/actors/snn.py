@@ -1,4 +1,4 @@
-"""A reference spiking actor in numpy: LIF neurons, reward-modulated STDP with eligibility traces.
+"""A reference spiking actor in numpy: LIF neurons, a cerebellar motor-error rule and reward-modulated STDP.
 
 Network (sizes for 12 commands and the defaults: 124 input + 192 output = 316 neurons)
 
@@ -18,14 +18,33 @@ Network (sizes for 12 commands and the defaults: 124 input + 192 output = 316 ne
   untrained actor proposes ~0, a zero actor), bounded to ``[-w_max, w_max]``
   (signed: a simplification of separate excitatory and inhibitory paths).
 
-Learning (Izhikevich 2007, "Solving the distal reward problem")
-    Every spike pair makes an STDP event, ``A+ x_pre`` at a post-synaptic spike
-    and ``-A- y_post`` at a pre-synaptic spike (traces with ``tau_stdp_s``;
-    ``A- < A+`` so that coincident firing is potentiated even before the
-    weights make it causal). The events feed two eligibility traces, which a
-    neuromodulator turns into weight changes:
+Learning, two terms:
 
-    * **dopamine** (``reward_rate``, slow trace ``tau_reward_trace_s`` = 1 s), released
+    * **motor error** (``error_rate``; Marr 1969, Albus 1971, Ito 2001: at the cerebellum's
+      parallel-fibre synapses a climbing fibre's error signal changes the synapses whose
+      parallel fibre was just active, whatever the Purkinje cell's own firing): the efference
+      copy of the command executed after the gate's blend, ``m``, minus the actor's own, ``a``,
+      per command, times each input's eligibility ``e_i``, its presynaptic trace ``x_pre`` (the
+      spike train filtered with ``tau_stdp_s``) filtered again as the decoder filters the output
+      (``tau_rate_s``), so the error meets the input activity that made the command it corrects:
+      ``dw_ij = error_rate x e_i x (m_j - a_j)`` for every neuron of command ``j``'s pool. This is
+      what teaches the actor the walking command. It is a delta rule on the inputs' rates, and a
+      neuron that a negative command has silenced still learns. The rule before it took its
+      eligibility from the STDP pairs of the dopamine term below (a 10 ms trace of them), and so
+      from the output neurons' own spikes: a pool driven silent by a command near -1 stopped
+      learning. On the Go2's evolved default trot with the default reflexes (4.4 Hz, the knee's
+      command reaching -1 every stride) the knee's pools fell silent, and with the CPG in control
+      the imitation's R^2 swung between 0.45 and -0.94 over 40k steps (seed 0); with this rule it
+      holds 0.91-0.92 after the first 5k steps (0.86); on the hand-tuned trot 0.87-0.88 against
+      0.74-0.85 (``benchmarks/bench_handover.py --imitation``). The second filter is what the actor
+      walks on: with the presynaptic trace alone it imitated as well (R^2 0.92) but, behind the
+      probe gate on the hand-tuned trot, walked at 86.9 % of the CPG-only speed (seed 0) against
+      91.1 % with it.
+    * **dopamine** (Izhikevich 2007, "Solving the distal reward problem"; ``reward_rate``): every
+      spike pair makes an STDP event, ``A+ x_pre`` at a post-synaptic spike and ``-A- y_post`` at a
+      pre-synaptic spike (traces with ``tau_stdp_s``; ``A- < A+`` so that coincident firing is
+      potentiated even before the weights make it causal). The events feed an eligibility trace
+      (``tau_reward_trace_s`` = 1 s), which phasic dopamine, released
       once per ``reward_interval_s``: ``dw = reward_rate x (R - R_bar) x E_slow``, with ``R`` the
       interval's mean
       :func:`~spinalcpg.gating.competence.walking_reward` (forward speed /
@@ -35,13 +54,8 @@ Learning (Izhikevich 2007, "Solving the distal reward problem")
       than usual. Its contribution is small (Go2, hand-tuned trot, seed 0): it
       does not teach the gait, but once the actor holds most of the control it
       nudges speed up, 73 % of the CPG-only speed without it (60k steps), 75 %
-      at reward_rate 1e-4 and 78 % at 1e-3 (150k steps; all at error_rate 1e-3).
-    * **motor error** (``error_rate``, fast trace ``tau_error_trace_s``):
-      the efference copy of the command executed after the gate's blend, ``m``,
-      minus the actor's own, ``a``, per command; a climbing-fibre-like signal
-      ``m_j - a_j`` to command ``j``'s pool: ``dw = error_rate x (m_j - a_j) x E_fast``. This is what teaches
-      the actor the walking command, as the cerebellum learns from motor error;
-      its eligibility is short because the error is immediate.
+      at reward_rate 1e-4 and 78 % at 1e-3 (150k steps; all with the earlier STDP-gated
+      motor-error rule at error_rate 1e-3).
 
 Speed: one :meth:`act` + :meth:`learn` costs about 0.35 ms on one core, 2,800-3,100 control
 steps per CPU second (``benchmarks/bench_handover.py --actor-speed`` measures it).
@@ -93,12 +107,13 @@ class SpikingActorConfig:
         a_plus: STDP potentiation per pair [-, 1.0, [0, 10]].
         a_minus: STDP depression per pair [-, 0.5, [0, 10]].
         tau_stdp_s: STDP trace time constant [s, 0.02, (0, 0.2]].
-        tau_error_trace_s: eligibility trace read by the motor error [s, 0.01, (0, 2]].
         tau_reward_trace_s: eligibility trace read by dopamine [s, 1.0, (0, 10]].
-        error_rate: learning rate of the motor-error term [-, 0.0015, [0, 1]]. Measured on the
-            Go2 (hand-tuned trot, 150k steps): 1e-3 handed over to w 0.444 at 79.6 % of the
-            CPG-only speed (seed 0); 1.5e-3 to w 0.436 at 81.2 % (seed 0) and 0.421 at 83.7 %
-            (seed 1), no falls; 2e-3 drifts and collapses within 30k steps.
+        error_rate: learning rate of the motor-error term, per unit of eligibility [-, 0.002, [0, 1]].
+            Measured on the Go2's default trot with the CPG in control (seed 0, 40k steps, the
+            eligibility the presynaptic trace alone): R^2 0.90, 0.92 and 0.93 at 4e-4, 1e-3 and 2e-3.
+            Behind the probe gate on the hand-tuned trot (150k steps, seeds 0-5): w at or below 0.45
+            within 150k steps on all six, 89.4-92.5 % of the CPG-only speed over the last 50k, 0 falls
+            (README, *The competence gate*).
         reward_rate: learning rate of the dopamine term, per release [-, 1e-3, [0, 1]].
         tau_reward_baseline_s: running mean of the reward [s, 5.0, (0, 1000]].
         reward_interval_s: dopamine is released once per interval, for the interval's mean
@@ -129,9 +144,8 @@ class SpikingActorConfig:
     a_plus: float = 1.0
     a_minus: float = 0.5
     tau_stdp_s: float = 0.02
-    tau_error_trace_s: float = 0.01
     tau_reward_trace_s: float = 1.0
-    error_rate: float = 0.0015
+    error_rate: float = 0.002
     reward_rate: float = 1e-3
     tau_reward_baseline_s: float = 5.0
     reward_interval_s: float = 1.0
@@ -145,7 +159,7 @@ class SpikingActorConfig:
             "tau_m_s": (0, 0.1), "tau_rate_s": (0, 0.2), "input_drive": (1, 10), "noise_std": (0, 2),
             "decode_gain": (0, 10), "proprio_gain": (0, 100), "velocity_gain": (0, 10), "trunk_gain": (0, 100),
             "tau_adapt_s": (0, 100), "a_plus": (0, 10), "a_minus": (0, 10), "tau_stdp_s": (0, 0.2),
-            "tau_error_trace_s": (0, 2), "tau_reward_trace_s": (0, 10), "error_rate": (0, 1),
+            "tau_reward_trace_s": (0, 10), "error_rate": (0, 1),
             "reward_rate": (0, 1), "tau_reward_baseline_s": (0, 1000),
             "reward_interval_s": (0, 100), "weight_decay": (0, 0.1), "w_max": (0, 10), "seed": (0, 2**63),
         }
@@ -206,15 +220,13 @@ class SpikingActor(Actor):
         self._d_m = math.exp(-dt / c.tau_m_s)
         self._d_rate = math.exp(-dt / c.tau_rate_s)
         self._d_stdp = math.exp(-dt / c.tau_stdp_s)
-        self._d_err = math.exp(-control_dt / c.tau_error_trace_s)
         self._d_rew = math.exp(-control_dt / c.tau_reward_trace_s)
         self._k_adapt = control_dt / c.tau_adapt_s
         self._steps_per_reward = max(1, int(round(c.reward_interval_s / control_dt)))
         self._k_baseline = self._steps_per_reward * control_dt / c.tau_reward_baseline_s
         self.weights = np.zeros((self.n_inputs, self.n_outputs), dtype=np.float32)
-        #: eligibility traces: [0] read by the motor error (fast), [1] by dopamine (slow)
-        self.traces = np.zeros((2, self.n_inputs, self.n_outputs), dtype=np.float32)
-        self._trace_decay = np.array([self._d_err, self._d_rew], dtype=np.float32)[:, None, None]
+        #: the STDP eligibility trace that dopamine reads
+        self.trace = np.zeros((self.n_inputs, self.n_outputs), dtype=np.float32)
         self._buffer = np.empty_like(self.weights)
         self._pre_terms = np.zeros((self.n_inputs, 2 * self.substeps), dtype=np.float32)
         self._post_terms = np.zeros((self.n_outputs, 2 * self.substeps), dtype=np.float32)
@@ -258,8 +270,9 @@ class SpikingActor(Actor):
         self.v_out = np.zeros(self.n_outputs)
         self.rate = np.zeros(self.n_outputs)
         self.x_pre = np.zeros(self.n_inputs)
+        self.x_elig = np.zeros(self.n_inputs)
         self.y_post = np.zeros(self.n_outputs)
-        self.traces[:] = 0.0
+        self.trace[:] = 0.0
         self.joint_ref = None
         self.command = np.zeros(self.n_commands)
         self.spikes_per_step = 0.0
@@ -303,6 +316,8 @@ class SpikingActor(Actor):
             v_in[s_in] = 0.0
             self.x_pre *= d_stdp
             self.x_pre += s_in
+            self.x_elig *= d_rate
+            self.x_elig += (1.0 - d_rate) * self.x_pre
             drive = s_in @ self.weights
             drive += self.bias
             if c.noise_std > 0.0:
@@ -324,9 +339,9 @@ class SpikingActor(Actor):
             spikes += int(np.count_nonzero(s_in)) + int(np.count_nonzero(s_out))
         post_terms *= self._stdp_amplitudes
         stdp = pre_terms @ post_terms.T
-        traces = self.traces
-        traces *= self._trace_decay
-        traces += stdp
+        trace = self.trace
+        trace *= self._d_rew
+        trace += stdp
         self.spikes_per_step = spikes
         pools = self.rate.reshape(self.n_commands, c.pool_size).mean(axis=1)
         self.command = np.clip(c.decode_gain * (pools - self.rest_rate), -1.0, 1.0)
@@ -340,7 +355,7 @@ class SpikingActor(Actor):
         w, buf = self.weights, self._buffer
         if c.error_rate > 0.0:
             error = np.asarray(motor_command, dtype=float) - self.command
-            np.multiply(self.traces[0], c.error_rate * error[self.post_command], out=buf)
+            np.multiply.outer(self.x_elig, c.error_rate * error[self.post_command], out=buf)
             w += buf
         self._reward_sum += reward
         self._reward_steps += 1
@@ -359,5 +374,5 @@ class SpikingActor(Actor):
         dopamine = reward - self.reward_baseline
         self.reward_baseline += self._k_baseline * dopamine
         if c.reward_rate > 0.0 and dopamine != 0.0:
-            np.multiply(self.traces[1], c.reward_rate * dopamine, out=self._buffer)
+            np.multiply(self.trace, c.reward_rate * dopamine, out=self._buffer)
             self.weights += self._buffer
