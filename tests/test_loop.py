@@ -68,38 +68,35 @@ def test_a_stage_added_to_the_list_runs_in_the_gymnasium_env_too():
     _, info = env.reset(seed=0)
     for _ in range(5):
         _, _, _, _, info = env.step(info["cpg_command"].astype(np.float32))
-    assert counter.resets == 1 and counter.calls == 5  # once per step: after the gate, with the action
+    assert counter.resets == 1 and counter.calls == 6  # planned once at reset, then once per step
     env.reset(seed=1)
     assert counter.resets == 2
     env.close()
 
 
 class Overrule(Counter):
-    """A reflex-like stage that replaces the command with a fixed one and records what it was handed."""
+    """A reflex-like stage that replaces the CPG's command with a fixed one."""
 
     def __init__(self, command):
         super().__init__()
-        self.command, self.handed = np.asarray(command, dtype=float), []
+        self.command = np.asarray(command, dtype=float)
 
     def __call__(self, signals):
-        self.handed.append(signals.command.copy())
+        super().__call__(signals)
         signals.command = self.command.copy()
 
 
-def test_reflexes_correct_the_gates_blend_so_they_act_whoever_holds_the_control():
+def test_the_gymnasium_envs_gate_blends_the_reflex_corrected_command_as_rollouts_do():
     import gymnasium as gym
 
     command = np.tile([0.1, -0.2, 0.3], 4)
-    stage = Overrule(command)
-    env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=1.0, reflexes=[stage])
+    env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=1.0, reflexes=[Overrule(command)])
     _, info = env.reset(seed=0)
-    body = env.unwrapped.body
-    sent, step = [], body.step
-    body.step = lambda cmd, limit=1.0: (sent.append(np.array(cmd)), step(cmd, limit))[1]
     action = -info["cpg_command"].astype(np.float32)  # an actor opposite to the CPG
     _, _, _, _, info = env.step(action)
-    np.testing.assert_allclose(stage.handed[-1], info["motor_command"])  # it was handed the gate's blend ...
-    np.testing.assert_allclose(sent[-1], command)  # ... and the body got its correction, not the blend
+    w = info["blend_weight"]
+    assert 0.0 < w < 1.0
+    np.testing.assert_allclose(info["motor_command"], w * command + (1.0 - w) * action, atol=1e-6)
     env.close()
 
 

@@ -39,7 +39,7 @@ Learning, two terms:
       0.74-0.85 (``benchmarks/bench_handover.py --imitation``). The second filter is what the actor
       walks on: with the presynaptic trace alone it imitated as well (R^2 0.92) but, behind the
       probe gate on the hand-tuned trot, walked at 86.9 % of the CPG-only speed (seed 0) against
-      91.1 % with it.
+      91.3 % with it (``bench_probe_gate.py --case snn``).
     * **dopamine** (Izhikevich 2007, "Solving the distal reward problem"; ``reward_rate``): every
       spike pair makes an STDP event, ``A+ x_pre`` at a post-synaptic spike and ``-A- y_post`` at a
       pre-synaptic spike (traces with ``tau_stdp_s``; ``A- < A+`` so that coincident firing is
@@ -57,8 +57,9 @@ Learning, two terms:
       at reward_rate 1e-4 and 78 % at 1e-3 (150k steps; all with the earlier STDP-gated
       motor-error rule at error_rate 1e-3).
 
-Speed: one :meth:`act` + :meth:`learn` costs about 0.35 ms on one core, 2,800-3,100 control
-steps per CPU second (``benchmarks/bench_handover.py --actor-speed`` measures it).
+Speed: one :meth:`act` + :meth:`learn` costs 0.13-0.18 ms on one core of this project's VM in
+2026-12-24 (5,800-7,500 control steps per CPU second; the STDP-gated rule before, on the same
+host, 5,600-7,000; ``benchmarks/bench_handover.py --actor-speed`` measures it).
 """
 
 from __future__ import annotations
@@ -112,7 +113,7 @@ class SpikingActorConfig:
             Measured on the Go2's default trot with the CPG in control (seed 0, 40k steps, the
             eligibility the presynaptic trace alone): R^2 0.90, 0.92 and 0.93 at 4e-4, 1e-3 and 2e-3.
             Behind the probe gate on the hand-tuned trot (150k steps, seeds 0-5): w at or below 0.45
-            within 150k steps on all six, 89.4-92.5 % of the CPG-only speed over the last 50k, 0 falls
+            within 150k steps on all six, 89.4-92.1 % of the CPG-only speed over the last 50k, 0 falls
             (README, *The competence gate*).
         reward_rate: learning rate of the dopamine term, per release [-, 1e-3, [0, 1]].
         tau_reward_baseline_s: running mean of the reward [s, 5.0, (0, 1000]].
@@ -355,7 +356,8 @@ class SpikingActor(Actor):
         w, buf = self.weights, self._buffer
         if c.error_rate > 0.0:
             error = np.asarray(motor_command, dtype=float) - self.command
-            np.multiply.outer(self.x_elig, c.error_rate * error[self.post_command], out=buf)
+            np.multiply.outer(self.x_elig.astype(np.float32),
+                              (c.error_rate * error[self.post_command]).astype(np.float32), out=buf)
             w += buf
         self._reward_sum += reward
         self._reward_steps += 1

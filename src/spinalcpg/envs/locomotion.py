@@ -66,8 +66,7 @@ steps, 10 s at every robot's default 100 Hz control).
 * ``gait``, ``config_path``: the CPG configuration (see ``spinalcpg walk``);
   default the shipped trot.
 * ``reflexes``: extra stages of the control loop (:mod:`spinalcpg.reflexes`),
-  placed as in rollouts (their phase feedback before the CPG, their command corrections after
-  the gate's blend); default none.
+  placed around the CPG as in rollouts; default none.
 * ``gate``: the competence rule, ``"probe"`` (default) or ``"agreement"``.
 
 ## Info
@@ -78,8 +77,7 @@ step's blend: w, lower in a probe, 1 after a guard trip), ``gate`` (the rule's n
 probe's CPG weight, None outside a probe), ``probes``,
 ``failed``, ``trips``, ``last_trip`` (``tilt``, ``sink``, ``spin``, ``slow`` or None),
 ``last_score``, ``probe_falls``), ``forward_speed_mps``, ``falls`` (this actor
-life), ``motor_command`` (the gate's blend of the CPG's command and the action, which the
-``reflexes`` then correct on its way to the body), ``cpg_command`` (the CPG's
+life), ``motor_command`` (the blended command sent to the body), ``cpg_command`` (the CPG's
 command of the next step, which the observation holds too). The observation's CPG weight
 is ``blend_weight``.
 """
@@ -163,8 +161,8 @@ class SpinalCPGEnv(gym.Env):
         self.target_speed_mps = self.gate.target_speed_mps
         self._action_gate = ActionGate(self.gate, self.cpg)
         self._brainstem = _Brainstem()
-        self.loop = ControlLoop(self.body, standard_stages(self.body, self.cpg, self._brainstem, reflexes,
-                                                           self._action_gate))
+        stages = standard_stages(self.body, self.cpg, self._brainstem, reflexes)
+        self.loop = ControlLoop(self.body, [*stages, self._action_gate])
         n = self.body.n_commands
         self.action_space = spaces.Box(-1.0, 1.0, (n,), dtype=np.float32)
         self.observation_space = spaces.Box(-np.inf, np.inf, (observation_size(n),), dtype=np.float32)

@@ -211,8 +211,9 @@ class ActionGate:
 
     Set :attr:`action` (checked, shape ``(n_commands,)``) before
     :meth:`~spinalcpg.sim.loop.ControlLoop.act`; the stage blends it with the
-    CPG's command at the gate's weight, updates competence, and leaves the
-    blend in :attr:`motor`.
+    CPG's command as the reflexes corrected it (``signals.command``, what
+    :class:`GatedMotor` blends in a rollout) at the gate's weight, updates competence,
+    and leaves the blend in :attr:`motor`.
 
     Args:
         gate: the actor's competence and gate (an :class:`ActorGate` or a ``ProbeGate``).
@@ -243,5 +244,6 @@ class ActionGate:
         if self.start_yaw is None:
             self.start_yaw = state.yaw
         speed = forward_speed(state, self.start_yaw)
-        signals.command = self.motor = self.gate.step(state, speed, signals.cpg_command, self.action)
+        # the CPG's command as the reflexes corrected it, as GatedMotor blends it in a rollout
+        signals.command = self.motor = self.gate.step(state, speed, signals.command, self.action)
         self.gate.follow(self.cpg, signals.cpg_command, self.motor)

@@ -8,9 +8,8 @@ acts in one or both of two ways:
 * ``phase_shift(signals) -> (4,) rad or None``: feedback *into the oscillators*
   (phase resetting, load feedback), summed over reflexes by the
   :class:`SensoryFeedback` stage that runs just before the CPG;
-* ``__call__(signals)``: a correction of the motor command after the CPG and the gate
-  (posture, stumble, righting: whoever holds the control, :mod:`spinalcpg.sim.loop`), written as a
-  new array (never in place).
+* ``__call__(signals)``: a correction of the motor command after the CPG
+  (posture, stumble, righting), written as a new array (never in place).
 
 Command slots per leg, in the package's conventions (:mod:`spinalcpg.conventions`):
 ``length`` (+ shortens the leg: the knee's flexion, or the dm quadruped's lift),

@@ -2,7 +2,7 @@
 
 Real sensing and its transmission take time (tens of milliseconds in animals'
 long loops and in robots' estimation pipelines). Put first in the loop, this
-stage makes every later stage (brainstem, feedback, gate, reflexes) act on the
+stage makes every later stage (brainstem, feedback, reflexes, gate) act on the
 state of ``round(delay_s / dt)`` control steps earlier; the first steps after a
 reset see the reset state.
 """

@@ -2,8 +2,8 @@
 
 One control step of a :class:`ControlLoop`::
 
-    state --> [brainstem] --> [sensory feedback] --> [CPG] --> [gate / actor] --> [reflexes] --> body
-              Drive            Feedback               cpg_command  command          command
+    state --> [brainstem] --> [sensory feedback] --> [CPG] --> [reflexes] --> [gate / actor] --> body
+              Drive            Feedback               cpg_command  command      command
 
 Every stage is a callable ``stage(signals)`` that reads and writes the one
 :class:`Signals` record of the loop, with a ``reset()`` that the loop calls on
@@ -16,19 +16,11 @@ A stage sees what a real robot senses (``signals.state``: joint angles and
 velocities, trunk attitude and rates, foot contacts and forces, time); only
 task stages (a ball chaser) read world positions.
 
-The reflexes come after the gate: they correct the command the gate sends, whoever holds the
-control, as the spinal reflex arcs converge on the motoneurons with the descending command
-("the final common path", Sherrington 1906). An actor so learns and proposes the rhythm (the
-CPG's command before any reflex) and the reflexes guard whatever it proposes. Before, the
-rollouts' gate blended the reflex-corrected command, so an actor holding a share of the control
-took that share of the reflexes away, and the Gymnasium environment's gate blended the CPG's
-command before the reflexes, so there they were lost.
-
-The first stage marked ``acts = True`` (the gate blending an actor's command) and every stage
-after it run in :meth:`ControlLoop.act`, the stages before it in :meth:`ControlLoop.plan`: a
-rollout calls :meth:`~ControlLoop.step` (``plan`` then ``act``); the Gymnasium environment
-calls ``plan`` to make its observation and ``act`` once the agent has chosen its action, so
-both step through the same code.
+Stages marked ``acts = True`` (the gate blending an actor's command) run in
+:meth:`ControlLoop.act`, the others in :meth:`ControlLoop.plan`: a rollout calls
+:meth:`~ControlLoop.step` (``plan`` then ``act``); the Gymnasium environment
+calls ``plan`` to make its observation and ``act`` once the agent has chosen its
+action, so both step through the same code.
 """
 
 from __future__ import annotations
@@ -189,8 +181,8 @@ class ControlLoop:
                 raise ValueError(f"stage {stage!r} has no reset() method")
         self.body = body
         self.stages = tuple(stages)
-        first = next((i for i, s in enumerate(self.stages) if getattr(s, "acts", False)), len(self.stages))
-        self._planning, self._acting = self.stages[:first], self.stages[first:]
+        self._planning = tuple(s for s in self.stages if not getattr(s, "acts", False))
+        self._acting = tuple(s for s in self.stages if getattr(s, "acts", False))
         zero = np.zeros(body.n_commands)
         self.signals = Signals(body.state(), Drive(), None, zero, zero)
 
@@ -211,8 +203,7 @@ class ControlLoop:
                 on_fall()
 
     def plan(self) -> Signals:
-        """Run the stages before the first acting one (brainstem, feedback, CPG; the reflexes too
-        where no stage acts)."""
+        """Run the stages up to the actuation point (brainstem, feedback, CPG, reflexes)."""
         signals = self.signals
         signals.feedback, signals.command_limit = None, 1.0
         for stage in self._planning:
@@ -220,8 +211,7 @@ class ControlLoop:
         return signals
 
     def act(self) -> BodyState:
-        """Run the first acting stage (the gate) and those after it (the reflexes), step the body one
-        control period, read its state."""
+        """Run the acting stages (the gate), step the body one control period, read its state."""
         signals = self.signals
         for stage in self._acting:
             stage(signals)
@@ -236,18 +226,16 @@ class ControlLoop:
 
 
 def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | DescendingFn = Drive(),  # noqa: B008
-                    reflexes: Sequence[Stage] = (), motor: MotorFn | Stage | None = None,
+                    reflexes: Sequence[Stage] = (), motor: MotorFn | None = None,
                     feedback_delay_s: float = 0.0,
                     gaits: Mapping[str, SpinalCPGConfig] | None = None,
                     gait_entry_s: Mapping[str, float] | None = None) -> list[Stage]:
-    """The usual stage list: [sensory delay], brainstem, sensory feedback, CPG, the gate, ``reflexes``.
+    """The usual stage list: [sensory delay], brainstem, sensory feedback, CPG, ``reflexes``, the gate's motor.
 
     Reflexes (:class:`spinalcpg.reflexes.Reflex`) that feed the oscillators
     (``phase_shift``) are summed by one :class:`~spinalcpg.reflexes.SensoryFeedback`
-    stage before the CPG; every reflex then runs after the CPG and the gate, in the given order
-    (its command correction). Any other stage in ``reflexes`` runs there too. ``motor``: a
-    ``motor(state, cpg_command)`` (wrapped in a :class:`MotorStage`), or an acting stage
-    (``acts = True``, e.g. :class:`~spinalcpg.gating.actor_gate.ActionGate`), or None.
+    stage before the CPG; every reflex then runs after the CPG, in the given order
+    (its command correction). Any other stage in ``reflexes`` runs after the CPG.
     With ``feedback_delay_s`` > 0 a :class:`~spinalcpg.reflexes.SensoryDelay` comes first.
     ``gaits``, ``gait_entry_s``: the CPG stage's gait repertoire and its quicker entries (see :class:`CPGStage`).
     """
@@ -258,9 +246,9 @@ def standard_stages(body: MujocoBody, cpg: SpinalCPG, descending: Drive | Descen
     if feeding:
         stages.append(SensoryFeedback(feeding))
     stages.append(CPGStage(cpg, body.control_dt, body.layout == "tendons", gaits, entry_s=gait_entry_s))
-    if motor is not None:
-        stages.append(motor if getattr(motor, "acts", False) else MotorStage(motor))
     stages.extend(reflexes)
+    if motor is not None:
+        stages.append(MotorStage(motor))
     return stages
 
 

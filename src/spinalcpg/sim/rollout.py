@@ -1,7 +1,7 @@
 """Run a body through the control loop for a while and measure it.
 
 :func:`run_rollout` builds the loop (:mod:`spinalcpg.sim.loop`: brainstem ->
-sensory feedback -> CPG -> gate/actor -> reflexes -> body), resets it, and
+sensory feedback -> CPG -> reflexes -> gate/actor -> body), resets it, and
 steps it for whole control periods, tracking the metrics
 (:mod:`spinalcpg.sim.metrics`) and falls (:mod:`spinalcpg.bodies.falls`).
 
