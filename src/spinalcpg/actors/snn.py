@@ -35,11 +35,11 @@ Learning, two terms:
       learning. On the Go2's evolved default trot with the default reflexes (4.4 Hz, the knee's
       command reaching -1 every stride) the knee's pools fell silent, and with the CPG in control
       the imitation's R^2 swung between 0.45 and -0.94 over 40k steps (seed 0); with this rule it
-      holds 0.91-0.92 after the first 5k steps (0.86); on the hand-tuned trot 0.87-0.88 against
+      holds 0.91-0.92 after the first 5k steps (0.80); on the hand-tuned trot 0.87-0.88 against
       0.74-0.85 (``benchmarks/bench_handover.py --imitation``). The second filter is what the actor
-      walks on: with the presynaptic trace alone it imitated as well (R^2 0.92) but, behind the
-      probe gate on the hand-tuned trot, walked at 86.9 % of the CPG-only speed (seed 0) against
-      91.3 % with it (``bench_probe_gate.py --case snn``).
+      walks on: at ``error_rate`` 2e-3, with the presynaptic trace alone it imitated as well (R^2
+      0.92) but, behind the probe gate on the hand-tuned trot, walked at 86.9 % of the CPG-only speed
+      (seed 0) against 91.3 % with it (``bench_probe_gate.py --case snn``).
     * **dopamine** (Izhikevich 2007, "Solving the distal reward problem"; ``reward_rate``): every
       spike pair makes an STDP event, ``A+ x_pre`` at a post-synaptic spike and ``-A- y_post`` at a
       pre-synaptic spike (traces with ``tau_stdp_s``; ``A- < A+`` so that coincident firing is
@@ -109,12 +109,13 @@ class SpikingActorConfig:
         a_minus: STDP depression per pair [-, 0.5, [0, 10]].
         tau_stdp_s: STDP trace time constant [s, 0.02, (0, 0.2]].
         tau_reward_trace_s: eligibility trace read by dopamine [s, 1.0, (0, 10]].
-        error_rate: learning rate of the motor-error term, per unit of eligibility [-, 0.002, [0, 1]].
+        error_rate: learning rate of the motor-error term, per unit of eligibility [-, 0.001, [0, 1]].
             Measured on the Go2's default trot with the CPG in control (seed 0, 40k steps, the
             eligibility the presynaptic trace alone): R^2 0.90, 0.92 and 0.93 at 4e-4, 1e-3 and 2e-3.
-            Behind the probe gate on the hand-tuned trot (150k steps, seeds 0-5): w at or below 0.45
-            within 150k steps on all six, 89.4-92.1 % of the CPG-only speed over the last 50k, 0 falls
-            (README, *The competence gate*).
+            Behind the probe gate on the hand-tuned trot (150k steps, seeds 0-5; README, *The
+            competence gate*), 1e-3 against 2e-3: w at the end 0.403-0.475 against 0.426-0.553, at or
+            below 0.45 for 26-74 % of the last 50k steps against 18-54 %, at 88.6-92.7 % of the
+            CPG-only speed against 89.4-92.1 %; 0 falls in both.
         reward_rate: learning rate of the dopamine term, per release [-, 1e-3, [0, 1]].
         tau_reward_baseline_s: running mean of the reward [s, 5.0, (0, 1000]].
         reward_interval_s: dopamine is released once per interval, for the interval's mean
@@ -146,7 +147,7 @@ class SpikingActorConfig:
     a_minus: float = 0.5
     tau_stdp_s: float = 0.02
     tau_reward_trace_s: float = 1.0
-    error_rate: float = 0.002
+    error_rate: float = 0.001
     reward_rate: float = 1e-3
     tau_reward_baseline_s: float = 5.0
     reward_interval_s: float = 1.0
