@@ -70,48 +70,22 @@ IMITATION_WINDOW = 5_000
 
 
 def imitation(steps: int, seed: int, variant: str | None, reflexes: str) -> list[float]:
-    """The spiking actor learning the CPG's command with the CPG in control (see the module doc):
-    prints and returns the R^2 of each window."""
-    from spinalcpg.actors.base import ActorObservation
+    """The spiking actor learning the CPG's command with the CPG in control
+    (:mod:`spinalcpg.learning.imitation`): prints and returns the R^2 of each window."""
     from spinalcpg.actors.snn import SpikingActor, SpikingActorConfig
-    from spinalcpg.brainstem.heading import HeadingController
+    from spinalcpg.learning.imitation import imitation_run, r_squared
     from spinalcpg.presets import build
-    from spinalcpg.reflexes import make_reflexes
-    from spinalcpg.sim.rollout import run_rollout
 
     body, cpg, _ = build("go2", None, None, variant)
     actor = SpikingActor(body.n_commands, body.control_dt, SpikingActorConfig(seed=seed))
-    pairs: list[tuple[np.ndarray, np.ndarray]] = []
-
-    class Learner:
-        """The motor stage: the actor acts and learns; the CPG's command goes to the body."""
-
-        def reset(self) -> None:
-            self.start_yaw = None
-            actor.reset()
-
-        def __call__(self, state, command):
-            if self.start_yaw is None:
-                self.start_yaw = state.yaw
-            obs = ActorObservation(state, cpg.phases, command, 1.0, body.standing_height, self.start_yaw)
-            pairs.append((actor.act(obs), command.copy()))
-            actor.learn(0.0, command)
-            return command
-
-    run_rollout(body, cpg, steps * body.control_dt, seed, motor=Learner(), descending=HeadingController(),
-                reflexes=make_reflexes(reflexes, body, cpg), auto_reset=True)
-    acts, commands = (np.array(x) for x in zip(*pairs, strict=True))
-
-    def r2(a: np.ndarray, c: np.ndarray, axis=None):
-        return 1.0 - ((a - c) ** 2).sum(axis=axis) / ((c - c.mean(axis=0)) ** 2).sum(axis=axis)
-
-    windows = [float(r2(acts[k:k + IMITATION_WINDOW], commands[k:k + IMITATION_WINDOW]))
-               for k in range(0, len(pairs) - IMITATION_WINDOW + 1, IMITATION_WINDOW)]
-    print(f"imitation: {body.name} {variant or 'default'} trot, reflexes {reflexes}, seed {seed}, {steps} steps")
+    acts, commands = imitation_run(actor, body, cpg, steps, seed, reflexes)
+    windows = [float(r_squared(acts[k:k + IMITATION_WINDOW], commands[k:k + IMITATION_WINDOW]))
+               for k in range(0, len(acts) - IMITATION_WINDOW + 1, IMITATION_WINDOW)]
+    print(f"imitation: go2 {variant or 'default'} trot, reflexes {reflexes}, seed {seed}, {steps} steps")
     print("  R^2 per 5k-step window: " + " ".join(f"{x:.3f}" for x in windows))
     last = slice(-IMITATION_WINDOW, None)
     print("  last window, front-left abduction, hip, knee: "
-          + " ".join(f"{x:.2f}" for x in r2(acts[last, :3], commands[last, :3], axis=0)))
+          + " ".join(f"{x:.2f}" for x in r_squared(acts[last, :3], commands[last, :3], axis=0)))
     return windows
 
 

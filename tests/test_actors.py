@@ -126,6 +126,19 @@ def test_a_pool_silenced_by_its_weights_still_learns_from_the_motor_error(go2):
     assert grown.max() > 0 and grown.min() >= 0
 
 
+def test_the_spiking_actor_imitates_the_evolved_default_trot_with_the_cpg_in_control(go2):
+    """The default trot's knee command reaches -1 every stride; the STDP-gated error rule silenced
+    those pools and its R^2 fell from 0.45 to -0.09 in the second 5k steps (seed 0)."""
+    from spinalcpg.learning.imitation import imitation_run, r_squared
+
+    body, cpg = go2
+    actor = SpikingActor(body.n_commands, body.control_dt)
+    acts, commands = imitation_run(actor, body, cpg, 10_000, seed=0, reflexes="default")
+    assert r_squared(acts[5000:], commands[5000:]) > 0.8
+    knee = r_squared(acts[5000:], commands[5000:], axis=0)[2::3]
+    assert np.all(knee > 0.8), knee
+
+
 def test_spiking_actor_learns_the_walking_command(go2):
     """Behind a gate frozen at w = 0.9, 20 s of learning take the agreement from low (its first
     seconds) to over 0.5, a gain of more than a quarter."""
