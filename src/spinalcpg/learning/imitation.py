@@ -1,8 +1,9 @@
 """How well an actor learns the CPG's command while the CPG walks: the imitation measure.
 
 The CPG holds all the control (the actor acts on nothing) and the actor learns from the
-efference copy of the command sent, as behind the gate; the heading is held by the brainstem,
-the reflexes named are in the loop, a fall resets the robot. The score of a window of steps is
+efference copy of the command sent, as behind the gate, with no reward (a reward-modulated term
+stays idle); the heading is held by the brainstem, the reflexes named are in the loop, the robot
+starts unperturbed and a fall resets it. The score of a window of steps is
 the R^2 of the actor's command against the command sent, over all commands:
 
     R^2 = 1 - sum (a - m)^2 / sum (m - mean(m))^2
