@@ -10,7 +10,8 @@ the figures it checks:
   own rhythm, 4.4 Hz against the CPG's 3.5): w <= 0.45 with the probe gate, while the agreement
   rule keeps w >= 0.85 (both are run); ``--gait-config NAME`` runs another shipped config as the
   actor (e.g. ``go2_trot-robust.json``, 5.0 Hz; ``go2_walk.json``, another phase pattern);
-* ``snn`` (150k steps): w <= 0.45, >= 90 % of the CPG-only speed over the last 50k steps, 0 falls;
+* ``snn`` (150k steps): w <= 0.45 at the end of the run, >= 90 % of the CPG-only speed over the last
+  50k steps, 0 falls (the issue asks w <= 0.45 within the run: each line says whether that holds too);
 * every case: no fall in a probe or its recovery.
 
 Prints one line per run and the verdict per case; writes OUT_CASE.json (every run, with
@@ -77,10 +78,11 @@ def verdict(case: str, gate: str, r) -> tuple[bool, str]:
         ok, want = lowest >= UNEARNED_WEIGHT, f"w >= {UNEARNED_WEIGHT} throughout (agreement rule)"
     elif case == "gait":
         ok, want = first is not None and r.probe_falls == 0, f"w <= {TAKEN_OVER_WEIGHT}, no probe falls"
-    else:
-        ok = (first is not None and r.final_cpg_weight <= TAKEN_OVER_WEIGHT
-              and r.final_speed_fraction >= MIN_SPEED_FRACTION and safe)
-        want = f"w <= {TAKEN_OVER_WEIGHT}, >= {100 * MIN_SPEED_FRACTION:.0f} % speed, 0 falls"
+    else:  # the verdict asks w <= 0.45 at the end; the issue's wording, within the run, is printed beside it
+        within = first is not None and r.final_speed_fraction >= MIN_SPEED_FRACTION and safe
+        ok = within and r.final_cpg_weight <= TAKEN_OVER_WEIGHT
+        want = (f"w <= {TAKEN_OVER_WEIGHT} within the run: {'PASS' if within else 'FAIL'}; "
+                f"w <= {TAKEN_OVER_WEIGHT} at the end, >= {100 * MIN_SPEED_FRACTION:.0f} % speed, 0 falls")
     line = (f"{case:>8s} {gate:>9s} seed {r.seed}: lowest w {lowest:.3f}, final w {r.final_cpg_weight:.3f}, "
             f"competence {r.final_competence:.3f}, w <= {TAKEN_OVER_WEIGHT} first at "
             f"{first if first is not None else 'never'}, final speed {r.final_speed_mps:.3f} m/s "
