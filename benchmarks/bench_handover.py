@@ -14,7 +14,7 @@ Reproduces the issue's figures and writes the learning curve (PNG) and the data 
 (CPU time, no physics). ``--imitation`` measures how well the spiking actor learns the command
 with the CPG in control (it acts on nothing; the heading held, ``--reflexes`` in the loop,
 ``--steps`` control steps, auto-reset): the R^2 of its command against the CPG's over each
-5k-step window (1 = a perfect copy; it can be negative), and per joint of the front-left leg
+5k-step window (1 = a perfect copy; it can be negative), and per command of the front-left leg
 over the last one.
 
     python benchmarks/bench_handover.py --steps 150000 --seed 0 --out /tmp/handover
@@ -69,23 +69,24 @@ def actor_speed(steps: int) -> float:
 IMITATION_WINDOW = 5_000
 
 
-def imitation(steps: int, seed: int, variant: str | None, reflexes: str) -> list[float]:
+def imitation(robot: str, steps: int, seed: int, variant: str | None, reflexes: str) -> list[float]:
     """The spiking actor learning the CPG's command with the CPG in control
     (:mod:`spinalcpg.learning.imitation`): prints and returns the R^2 of each window."""
     from spinalcpg.actors.snn import SpikingActor, SpikingActorConfig
+    from spinalcpg.conventions import N_LEGS
     from spinalcpg.learning.imitation import imitation_run, r_squared
     from spinalcpg.presets import build
 
-    body, cpg, _ = build("go2", None, None, variant)
+    body, cpg, _ = build(robot, None, None, variant)
     actor = SpikingActor(body.n_commands, body.control_dt, SpikingActorConfig(seed=seed))
     acts, commands = imitation_run(actor, body, cpg, steps, seed, reflexes)
     windows = [float(r_squared(acts[k:k + IMITATION_WINDOW], commands[k:k + IMITATION_WINDOW]))
                for k in range(0, len(acts) - IMITATION_WINDOW + 1, IMITATION_WINDOW)]
-    print(f"imitation: go2 {variant or 'default'} trot, reflexes {reflexes}, seed {seed}, {steps} steps")
+    print(f"imitation: {robot} {variant or 'default'} config, reflexes {reflexes}, seed {seed}, {steps} steps")
     print("  R^2 per 5k-step window: " + " ".join(f"{x:.3f}" for x in windows))
-    last = slice(-IMITATION_WINDOW, None)
-    print("  last window, front-left abduction, hip, knee: "
-          + " ".join(f"{x:.2f}" for x in r_squared(acts[last, :3], commands[last, :3], axis=0)))
+    last, front_left = slice(-IMITATION_WINDOW, None), slice(0, body.n_commands // N_LEGS)
+    print("  last window, front-left leg's commands: "
+          + " ".join(f"{x:.2f}" for x in r_squared(acts[last, front_left], commands[last, front_left], axis=0)))
     return windows
 
 
@@ -103,15 +104,15 @@ def main() -> int:
     p.add_argument("--imitation", action="store_true",
                    help="only measure the spiking actor's imitation of the CPG in control (R^2)")
     p.add_argument("--default-config", action="store_true",
-                   help="with --imitation: the evolved default trot (default: the hand-tuned one)")
+                   help="with --imitation: the robot's default config (default: the variant `learn` runs)")
     p.add_argument("--reflexes", default="none", help="with --imitation: the reflexes in the loop (default none)")
     args = p.parse_args()
     if args.actor_speed:
         actor_speed(20_000)
         return 0
     if args.imitation:
-        imitation(args.steps, args.seed, None if args.default_config else maneuvering_variant(args.robot),
-                  args.reflexes)
+        imitation(args.robot, args.steps, args.seed,
+                  None if args.default_config else maneuvering_variant(args.robot), args.reflexes)
         return 0
     print(f"bench_handover: {args.robot}, {args.actor}, {args.gate} gate, {args.steps} steps, seed {args.seed}, "
           f"config {args.config or 'shipped'}")
