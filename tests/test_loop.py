@@ -100,6 +100,25 @@ def test_the_gymnasium_envs_gate_blends_the_reflex_corrected_command_as_rollouts
     env.close()
 
 
+def test_the_gymnasium_envs_follower_compares_the_blend_with_the_reflex_corrected_command():
+    """An action equal to the command the reflexes left (a copy of what the CPG side sends) is no rhythm
+    to follow, as in a rollout; compared with the CPG's command before the reflexes it looked like one."""
+    import gymnasium as gym
+
+    command = np.tile([0.1, -0.2, 0.3], 4)
+    env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=1.0, reflexes=[Overrule(command)], gate="probe")
+    env.reset(seed=0)
+    shifts = []
+    for _ in range(300):  # past the first probe's ramp (probes start after 4 s at w)
+        _, _, terminated, truncated, info = env.step(command.astype(np.float32))
+        shifts.append(info["probe"]["follow_shift"])
+        if terminated or truncated:
+            break
+    assert len(shifts) == 300
+    assert max(abs(s) for s in shifts) == 0.0
+    env.close()
+
+
 def test_registry_lookups_by_name():
     assert {"go2", "dm-quadruped"} <= set(robot_names())
     for name in robot_names():

@@ -213,7 +213,7 @@ class ActionGate:
     :meth:`~spinalcpg.sim.loop.ControlLoop.act`; the stage blends it with the
     CPG's command as the reflexes corrected it (``signals.command``, what
     :class:`GatedMotor` blends in a rollout) at the gate's weight, updates competence,
-    and leaves the blend in :attr:`motor`.
+    lets the gate's follower compare the blend with that same command, and leaves the blend in :attr:`motor`.
 
     Args:
         gate: the actor's competence and gate (an :class:`ActorGate` or a ``ProbeGate``).
@@ -244,6 +244,7 @@ class ActionGate:
         if self.start_yaw is None:
             self.start_yaw = state.yaw
         speed = forward_speed(state, self.start_yaw)
-        # the CPG's command as the reflexes corrected it, as GatedMotor blends it in a rollout
-        signals.command = self.motor = self.gate.step(state, speed, signals.command, self.action)
-        self.gate.follow(self.cpg, signals.cpg_command, self.motor)
+        # the CPG's command as the reflexes corrected it, as GatedMotor blends and follows it in a rollout
+        command = signals.command
+        signals.command = self.motor = self.gate.step(state, speed, command, self.action)
+        self.gate.follow(self.cpg, command, self.motor)
