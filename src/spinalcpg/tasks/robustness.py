@@ -80,7 +80,13 @@ def evaluate(robot: str, condition_name: str, reflexes: tuple[str, ...], seed: i
     """One rollout of a table cell: ``{"success": bool, "speed_mps": float, "falls": int}`` (pure, for backends).
 
     ``caution``: terrain caution with the robot's careful gait, where it ships one for the config."""
-    row = CONDITIONS[CONDITION_NAMES.index(condition_name)]
+    return evaluate_row(robot, CONDITIONS[CONDITION_NAMES.index(condition_name)], reflexes, seed, seconds,
+                        config_path, variant, caution)
+
+
+def evaluate_row(robot: str, row: Condition, reflexes: tuple[str, ...], seed: int, seconds: float,
+                 config_path: str | None = None, variant: str | None = None, caution: bool = True) -> dict:
+    """:func:`evaluate` for any row, one of the table's or another (e.g. a harder terrain)."""
     conditions = replace(row.conditions, reflexes=reflexes, caution=caution)
     if row.payload_fraction:
         conditions = replace(conditions, payload_kg=row.payload_fraction * _robot_mass(robot, config_path, variant))
