@@ -109,7 +109,7 @@ def test_the_gymnasium_envs_follower_compares_the_blend_with_the_reflex_correcte
     env = gym.make("spinalcpg/DmQuadruped-v0", target_speed_mps=1.0, reflexes=[Overrule(command)], gate="probe")
     env.reset(seed=0)
     shifts = []
-    for _ in range(300):  # past the first probe's ramp (probes start after 4 s at w)
+    for _ in range(300):  # 3 s at the gate's w, 0.9 (the first probe starts after 4 s)
         _, _, terminated, truncated, info = env.step(command.astype(np.float32))
         shifts.append(info["probe"]["follow_shift"])
         if terminated or truncated:
