@@ -11,7 +11,7 @@ from spinalcpg.conventions import LEG_SIDE
 from spinalcpg.cpg.config import SpinalCPGConfig
 from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.network import SpinalCPG
-from spinalcpg.reflexes import REFLEXES, SensoryDelay, Walker, make_reflexes, reflex_names
+from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES, SensoryDelay, Walker, make_reflexes, reflex_names
 from spinalcpg.reflexes.base import GaitGated, HillRelief
 from spinalcpg.reflexes.load import LoadFeedback
 from spinalcpg.reflexes.posture import Posture, PostureGains
@@ -415,6 +415,9 @@ def test_sensory_delay_shows_the_state_of_whole_steps_ago():
 def test_reflex_names_parse_and_refuse_unknown_names():
     assert reflex_names("none") == () and reflex_names("all") == tuple(REFLEXES)
     assert reflex_names("posture, load") == ("load", "posture")  # the registry's order
+    assert reflex_names("default") == DEFAULT_REFLEXES
+    assert reflex_names("default,support") == tuple(n for n in REFLEXES if n in (*DEFAULT_REFLEXES, "support"))
+    assert reflex_names(["sway", "default"]) == DEFAULT_REFLEXES  # each once
     with pytest.raises(ValueError, match="reflexes must be"):
         reflex_names("posture,wings")
 

@@ -13,8 +13,8 @@ name            what                                                          ac
 
 Adding a reflex is one module here and one entry in :data:`REFLEXES`.
 ``--reflexes`` takes ``all``, ``none``, ``default`` (:data:`DEFAULT_REFLEXES`)
-or a comma-separated list of names; :func:`make_reflexes` builds them for a
-body and its CPG. ``none`` gives exactly the open-loop commands.
+or a comma-separated list of names (``default`` among them: the defaults and the others named);
+:func:`make_reflexes` builds them for a body and its CPG. ``none`` gives exactly the open-loop commands.
 """
 
 from __future__ import annotations
@@ -38,7 +38,8 @@ DEFAULT_REFLEXES: tuple[str, ...] = ("posture", "sway", "righting")
 
 
 def reflex_names(spec) -> tuple[str, ...]:
-    """The names ``spec`` asks for: ``"all"``, ``"none"``, ``"default"``, ``"a,b"`` or a sequence of names.
+    """The names ``spec`` asks for: ``"all"``, ``"none"``, ``"default"``, ``"a,b"`` or a sequence of names;
+    in a list, ``default`` stands for :data:`DEFAULT_REFLEXES` (``"default,support"``: the defaults and ``support``).
 
     Raises:
         ValueError: naming an unknown reflex and the known ones.
@@ -49,10 +50,8 @@ def reflex_names(spec) -> tuple[str, ...]:
             return tuple(REFLEXES)
         if text == "none":
             return ()
-        if text == "default":
-            return DEFAULT_REFLEXES
         spec = [name.strip() for name in text.split(",")]
-    names = tuple(spec)
+    names = tuple(n for name in spec for n in (DEFAULT_REFLEXES if name == "default" else (name,)))
     for name in names:
         if name not in REFLEXES:
             raise ValueError(f"reflexes must be all, none, default or names from {list(REFLEXES)}, got {name!r}")
