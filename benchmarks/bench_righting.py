@@ -25,7 +25,6 @@ import numpy as np
 from spinalcpg.bodies import ROBOTS
 from spinalcpg.conventions import GRAVITY_MPS2
 from spinalcpg.presets import build
-from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.reflexes.righting import MAX_REACH
 from spinalcpg.tasks.robustness import evaluate
 
@@ -71,7 +70,7 @@ def main() -> None:
     print(f"random starts, seeds {seeds[0]}..{seeds[-1]} x {args.seconds:g} s; success: upright within 3 s, "
           f"not fallen after")
     for robot in args.robots:
-        for label, names in (("default", DEFAULT_REFLEXES), ("none", ())):
+        for label, names in (("default", ("default",)), ("none", ())):
             runs = [evaluate(robot, "random start", names, seed, args.seconds) for seed in seeds]
             righted = sum(r["success"] for r in runs)
             print(f"  {robot:<13s} reflexes {label:<8s} righted {righted:>3d}/{len(runs)}  "

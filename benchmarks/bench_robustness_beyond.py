@@ -18,7 +18,6 @@ import numpy as np
 
 from spinalcpg.bodies import robot_names
 from spinalcpg.parallel import make_backend
-from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.sim.conditions import parse_conditions
 from spinalcpg.tasks.robustness import Condition, evaluate_row
 
@@ -48,7 +47,7 @@ def main() -> None:
     args = parser.parse_args()
     rows = [Condition(name, parse_conditions(spec, ()), payload_fraction=payload) for name, spec, payload in BEYOND]
     seeds = range(args.seed, args.seed + args.seeds)
-    work = [(robot, row, DEFAULT_REFLEXES, seed, args.seconds)
+    work = [(robot, row, ("default",), seed, args.seconds)
             for robot in args.robots for row in rows for seed in seeds]
     results = iter(make_backend("local", args.workers).map(evaluate_row, work))
     print(f"seeds {seeds.start}-{seeds.stop - 1} x {args.seconds:g} s, default reflexes and terrain caution")

@@ -21,7 +21,6 @@ import dataclasses
 import numpy as np
 
 from spinalcpg.presets import careful_config
-from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.reflexes.posture import PostureGains
 from spinalcpg.reflexes.sway import SwayGains
 from spinalcpg.sim.conditions import run_walk
@@ -39,7 +38,7 @@ BEYOND_POSTURE = PostureGains().limit + 0.05
 def measure(condition: str, scale: float, seed: int, seconds: float) -> tuple[bool, float, float]:
     """``(no fall, sign changes of the roll rate per step, share of steps beyond posture's reach)`` of one walk."""
     row = CONDITIONS[CONDITION_NAMES.index(condition)]
-    conditions = dataclasses.replace(row.conditions, reflexes=DEFAULT_REFLEXES, caution=True)
+    conditions = dataclasses.replace(row.conditions, reflexes="default", caution=True)
     defaults = SwayGains()
     gains = dataclasses.replace(defaults, **{k: scale * getattr(defaults, k) for k in SCALED_GAINS})
     body, cpg, _ = walker_for("go2", conditions, seed)

@@ -422,6 +422,38 @@ def test_reflex_names_parse_and_refuse_unknown_names():
         reflex_names("posture,wings")
 
 
+def test_default_stands_for_each_robots_own_defaults():
+    for name, entry in ROBOTS.items():
+        # every registry entry names known reflexes, each once and in the registry's order
+        assert reflex_names(entry.reflexes or "none") == entry.reflexes, name
+        assert reflex_names("default", name) == (entry.reflexes or DEFAULT_REFLEXES)
+    assert reflex_names("default", "go2") == DEFAULT_REFLEXES
+    assert "support" in reflex_names("default", "dm-quadruped") and "support" not in reflex_names("default", "go2")
+    assert reflex_names("default", "no-such-body") == DEFAULT_REFLEXES
+    assert reflex_names("default,load", "dm-quadruped") == ("load", *reflex_names("default", "dm-quadruped"))
+
+
+def test_conditions_keep_default_until_a_robot_resolves_it():
+    from spinalcpg.sim.conditions import Conditions
+
+    conditions = Conditions()
+    assert conditions.reflexes == ("default",)
+    assert conditions.reflex_names("dm-quadruped") == reflex_names("default", "dm-quadruped")
+    assert "reflexes posture+sway+support+righting" in conditions.label("dm-quadruped")
+    assert "reflexes posture+sway+righting" in conditions.label("go2")
+    with pytest.raises(ValueError, match="wings"):
+        Conditions(reflexes="default,wings")
+
+
+def test_make_reflexes_builds_the_bodys_own_defaults():
+    pytest.importorskip("mujoco")
+    from spinalcpg.presets import make_walker
+
+    for robot in ROBOTS:
+        body, cpg = make_walker(robot)
+        assert tuple(r.name for r in make_reflexes("default", body, cpg)) == reflex_names("default", robot)
+
+
 def test_reflexes_none_reproduces_the_open_loop_commands_exactly():
     pytest.importorskip("mujoco")
     from spinalcpg.presets import make_walker

@@ -36,6 +36,9 @@ class Robot:
         righting: its roll-over program for the righting reflex, as plain numbers:
             ``(reach, period_s, back x 6, side x 6, rock x 6)`` (see
             :meth:`~spinalcpg.reflexes.righting.RightingGains.from_program`); empty for the reflex's defaults.
+        reflexes: the reflexes on by default on this robot (``--reflexes default``; names of
+            :data:`spinalcpg.reflexes.REFLEXES`); empty for the package's
+            :data:`~spinalcpg.reflexes.DEFAULT_REFLEXES`.
     """
 
     name: str
@@ -48,6 +51,7 @@ class Robot:
     profile_genes: tuple[GeneSpec, ...] = ()
     scale_genes: tuple[GeneSpec, ...] = ()
     righting: tuple[float, ...] = ()
+    reflexes: tuple[str, ...] = ()
 
     def _attr(self, name: str):
         return getattr(importlib.import_module(self.module), name)
@@ -111,6 +115,9 @@ ROBOTS: dict[str, Robot] = {
                       -0.215, 1.525, 1.294, 0.717, -0.567, 0.626, 0.492, 0.762, 0.339, -0.158, -0.536, 0.67,
                       # rock_cos
                       -1.122, -0.414, 1.647, -0.885, 0.02, 1.669, -0.1, -0.611, -0.824, 1.264, 0.875, 0.606),
+            # load and slope adaptation on too: stairs of 5 cm 7 -> 10 of 10, no cell of the robustness table
+            # lost, every gait's verdict kept (README, "Per-robot default reflexes")
+            reflexes=("posture", "sway", "support", "righting"),
         ),
         Robot(
             name="ant",

@@ -53,7 +53,8 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
                         help="the brainstem holds the start heading by steering (excludes --steering)")
     parser.add_argument("--reflexes", default="default", metavar="LIST",
                         help="all, none, default or names: load, stumble, posture, sway, support, righting, "
-                             "joined by commas, default among them (e.g. default,support; default: default)")
+                             "joined by commas, default among them (e.g. default,support); default: default, the robot's "
+                             "(posture,sway,righting; support too on the dm quadruped)")
     parser.add_argument("--caution", default="on", choices=("on", "off"),
                         help="terrain caution: start in the careful trot, walk fast once the ground is calm, "
                              "back to care when it shakes or tilts the trunk, the support reflex on while careful "

@@ -134,7 +134,7 @@ def run(args) -> int:
     title = (f"spinalcpg walk: {body.name}, {gait}, {results[0].duration_s:g} s, "
              f"seed{'s' if args.seeds > 1 else ''} {args.seed}"
              f"{'..' + str(args.seed + args.seeds - 1) if args.seeds > 1 else ''}; config: {source}\n"
-             f"  conditions: {conditions.label}")
+             f"  conditions: {conditions.label(body.name)}")
     print_summary(title, results)
     if careful is not None:
         changes = ", ".join(f"{g} from {t:.1f} s" for t, g in results[0].trace.gait_changes())
@@ -155,8 +155,8 @@ def run(args) -> int:
         print(f"  video written to {args.video} ({video.frames} frames at {video.fps} fps, seed {args.seed})")
     if args.json is not None:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
-                          perturbation=args.perturbation, conditions=conditions.label,
-                          reflexes=list(conditions.reflexes))
+                          perturbation=args.perturbation, conditions=conditions.label(body.name),
+                          reflexes=list(conditions.reflex_names(body.name)))
         named = gait_name(cpg.config.phase_offsets)
         walked = repertoire is not None or careful is not None
         doc["gaits"] = results[0].trace.gait_sequence() if walked else [named] if named else []

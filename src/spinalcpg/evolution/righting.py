@@ -33,7 +33,6 @@ from spinalcpg.bodies.falls import RIGHTING_DEADLINE_S, righted
 from spinalcpg.params import check_fields, param
 from spinalcpg.presets import build
 from spinalcpg.progress import progress_bar
-from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.reflexes.righting import MAX_REACH, Righting, RightingGains
 from spinalcpg.sim.conditions import Conditions, run_walk
 
@@ -93,7 +92,7 @@ def start_score(robot: str, genes, reach: float, seed: int, seconds: float,
                 start: str = "random", deadline_s: float = RIGHTING_DEADLINE_S) -> tuple[bool, float]:
     """One ``start`` (random or on its back) with the program: ``(righted within deadline_s, mean up-axis z
     over the run's second half)`` (pure)."""
-    conditions = Conditions(start=start, reflexes=(*DEFAULT_REFLEXES, Righting.name))
+    conditions = Conditions(start=start, reflexes=("default", Righting.name))
     body, cpg, _ = build(robot, scene=conditions.scene(seed))
     result = run_walk(body, cpg, conditions, seconds, seed, record=True,
                       reflex_gains={Righting.name: program_gains(genes, reach)})

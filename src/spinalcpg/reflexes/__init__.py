@@ -12,7 +12,7 @@ name            what                                                          ac
 =============== ============================================================ ==========
 
 Adding a reflex is one module here and one entry in :data:`REFLEXES`.
-``--reflexes`` takes ``all``, ``none``, ``default`` (:data:`DEFAULT_REFLEXES`)
+``--reflexes`` takes ``all``, ``none``, ``default`` (the robot's: :func:`default_reflexes`)
 or a comma-separated list of names (``default`` among them: the defaults and the others named);
 :func:`make_reflexes` builds them for a body and its CPG. ``none`` gives exactly the open-loop commands.
 """
@@ -21,6 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
+from spinalcpg.bodies.registry import ROBOTS
 from spinalcpg.reflexes.base import GaitGated, Reflex, SensoryFeedback, Walker
 from spinalcpg.reflexes.delay import SensoryDelay
 from spinalcpg.reflexes.load import LoadFeedback
@@ -32,14 +33,23 @@ from spinalcpg.reflexes.sway import Sway
 
 #: Reflex name -> class, in the order they run after the CPG.
 REFLEXES: dict[str, type[Reflex]] = {cls.name: cls for cls in (LoadFeedback, Stumble, Posture, Sway, Support, Righting)}
-#: The reflexes on by default (``--reflexes default``): those that helped somewhere without costing
+#: The reflexes on by default (``--reflexes default``) on a robot whose registry entry names none
+#: (:attr:`spinalcpg.bodies.registry.Robot.reflexes`; the Go2's): those that helped somewhere without costing
 #: flat speed or turning on the shipped trots (``spinalcpg robustness --ablation``; README, "Reflexes").
 DEFAULT_REFLEXES: tuple[str, ...] = ("posture", "sway", "righting")
 
 
-def reflex_names(spec) -> tuple[str, ...]:
-    """The names ``spec`` asks for: ``"all"``, ``"none"``, ``"default"``, ``"a,b"`` or a sequence of names;
-    in a list, ``default`` stands for :data:`DEFAULT_REFLEXES` (``"default,support"``: the defaults and ``support``).
+def default_reflexes(robot: str | None = None) -> tuple[str, ...]:
+    """The reflexes ``default`` stands for on ``robot``: its registry entry's
+    (:attr:`~spinalcpg.bodies.registry.Robot.reflexes`), else :data:`DEFAULT_REFLEXES` (also for None or a
+    body not in the registry)."""
+    entry = ROBOTS.get(robot) if isinstance(robot, str) else None
+    return entry.reflexes if entry is not None and entry.reflexes else DEFAULT_REFLEXES
+
+
+def reflex_spec(spec) -> tuple[str, ...]:
+    """``spec`` (``"all"``, ``"none"``, ``"default"``, ``"a,b"`` or a sequence of names) checked and made a
+    tuple of names, ``"default"`` kept as a name of its own until a robot resolves it (:func:`reflex_names`).
 
     Raises:
         ValueError: naming an unknown reflex and the known ones.
@@ -51,15 +61,28 @@ def reflex_names(spec) -> tuple[str, ...]:
         if text == "none":
             return ()
         spec = [name.strip() for name in text.split(",")]
-    names = tuple(n for name in spec for n in (DEFAULT_REFLEXES if name == "default" else (name,)))
-    for name in names:
-        if name not in REFLEXES:
+    if not isinstance(spec, (list, tuple)):
+        raise ValueError(f"reflexes must be all, none, default or names from {list(REFLEXES)}, got {spec!r}")
+    for name in spec:
+        if name != "default" and name not in REFLEXES:
             raise ValueError(f"reflexes must be all, none, default or names from {list(REFLEXES)}, got {name!r}")
-    return tuple(n for n in REFLEXES if n in names)  # the registry's order, each once
+    return tuple(spec)
+
+
+def reflex_names(spec, robot: str | None = None) -> tuple[str, ...]:
+    """The names ``spec`` asks for on ``robot`` (see :func:`reflex_spec`), in the registry's order, each once;
+    ``default``, alone or in a list, stands for :func:`default_reflexes` of ``robot`` (``"default,support"``:
+    the defaults and ``support``).
+
+    Raises:
+        ValueError: naming an unknown reflex and the known ones.
+    """
+    names = tuple(n for name in reflex_spec(spec) for n in (default_reflexes(robot) if name == "default" else (name,)))
+    return tuple(n for n in REFLEXES if n in names)
 
 
 def make_reflexes(spec, body, cpg, gains: Mapping[str, object] | None = None) -> list[Reflex]:
-    """The reflexes ``spec`` names (see :func:`reflex_names`), built for ``body`` and ``cpg``.
+    """The reflexes ``spec`` names (see :func:`reflex_names`; ``default``: ``body``'s), built for ``body``, ``cpg``.
 
     ``gains``: reflex name -> its gains object (e.g. ``{"righting": RightingGains(...)}``), for those
     not to be built with their defaults; a name that is not a reflex is a ValueError.
@@ -70,8 +93,8 @@ def make_reflexes(spec, body, cpg, gains: Mapping[str, object] | None = None) ->
             raise ValueError(f"gains: {name!r} is not a reflex; the reflexes are {list(REFLEXES)}")
     walker = Walker.of(body, cpg)
     return [REFLEXES[name](walker, gains[name]) if name in gains else REFLEXES[name](walker)
-            for name in reflex_names(spec)]
+            for name in reflex_names(spec, body.name)]
 
 
 __all__ = ["DEFAULT_REFLEXES", "REFLEXES", "GaitGated", "Reflex", "SensoryDelay", "SensoryFeedback", "Walker",
-           "make_reflexes", "reflex_names"]
+           "default_reflexes", "make_reflexes", "reflex_names", "reflex_spec"]

@@ -25,7 +25,7 @@ from spinalcpg.cpg.drive import Drive
 from spinalcpg.cpg.gaits import gait_name
 from spinalcpg.cpg.network import SpinalCPG
 from spinalcpg.params import check_number
-from spinalcpg.reflexes import GaitGated, make_reflexes, reflex_names
+from spinalcpg.reflexes import GaitGated, make_reflexes, reflex_names, reflex_spec
 from spinalcpg.reflexes.delay import MAX_DELAY_S
 from spinalcpg.scenes import TERRAINS, Scene, parse_terrain
 from spinalcpg.sim.disturbances import MAX_KICK_MPS, LateralKicks
@@ -48,7 +48,9 @@ class Conditions:
         payload_kg: mass on the trunk (kg, [0, 500]); default 0.
         start: ``"upright"``, ``"random"`` (a random orientation, as dm_control's tasks start) or ``"back"``.
         feedback_delay_s: sensory delay of every control stage (s, [0, 1]); default 0.
-        reflexes: ``"default"``, ``"all"``, ``"none"`` or names (see :mod:`spinalcpg.reflexes`).
+        reflexes: ``"default"``, ``"all"``, ``"none"`` or names (see :mod:`spinalcpg.reflexes`), kept as a
+            tuple of names (:func:`~spinalcpg.reflexes.reflex_spec`) in which ``default`` stands for the
+            walking robot's defaults (:func:`~spinalcpg.reflexes.default_reflexes`, resolved by :meth:`reflex_names`).
         steering: held steering, [-1, 1], + turns right; default 0.
         hold_heading: the brainstem holds the start heading (from the IMU's yaw) by steering
             (:class:`~spinalcpg.brainstem.heading.HeadingController`); excludes ``steering``.
@@ -82,7 +84,7 @@ class Conditions:
         check_number("steering", self.steering, -1.0, 1.0)
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
-        object.__setattr__(self, "reflexes", reflex_names(self.reflexes))
+        object.__setattr__(self, "reflexes", reflex_spec(self.reflexes))
         for name in ("hold_heading", "caution"):
             if not isinstance(getattr(self, name), bool):
                 raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
@@ -97,14 +99,18 @@ class Conditions:
                 raise ValueError(f"speed_mps ({self.speed_mps!r}) excludes steering and hold_heading")
         self.scene(0)  # checks friction and payload
 
+    def reflex_names(self, robot: str | None) -> tuple[str, ...]:
+        """The reflexes these conditions switch on for ``robot`` (a registry name; ``default`` resolved)."""
+        return reflex_names(self.reflexes, robot)
+
     def scene(self, seed: int) -> Scene:
         """The scene of seed ``seed`` (the terrain laid out by it)."""
         return Scene(terrain=self.terrain, terrain_seed=int(seed), friction=self.friction,
                      payload_kg=self.payload_kg)
 
-    @property
-    def label(self) -> str:
-        """A short description, e.g. ``boxes:0.06, kicks 1.5 m/s, reflexes load+posture``."""
+    def label(self, robot: str | None = None) -> str:
+        """A short description, e.g. ``boxes:0.06, kicks 1.5 m/s, reflexes load+posture`` (the reflexes as on
+        ``robot``: :meth:`reflex_names`)."""
         parts = [self.terrain]
         if self.kick_mps:
             parts.append(f"kicks {self.kick_mps:g} m/s")
@@ -122,7 +128,7 @@ class Conditions:
             parts.append("heading held")
         if self.speed_mps is not None:
             parts.append(f"command {self.speed_mps:g} m/s, {self.yaw_rate_dps:+g} deg/s")
-        parts.append("reflexes " + ("+".join(self.reflexes) or "none"))
+        parts.append("reflexes " + ("+".join(self.reflex_names(robot)) or "none"))
         if not self.caution:
             parts.append("no caution")
         return ", ".join(parts)
@@ -188,7 +194,7 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     if gait_schedule is not None:
         drive = GaitSchedule(gait_schedule, drive)
     gaits, entry_s = None if repertoire is None else dict(repertoire.configs), None
-    names, care = conditions.reflexes, ()
+    names, care = conditions.reflex_names(body.name), ()
     if careful is not None and conditions.caution and conditions.speed_mps is None:
         home = gait_name(cpg.config.phase_offsets) or "own"
         gaits = {home: cpg.config, **(gaits or {}), CAREFUL_GAIT: careful}

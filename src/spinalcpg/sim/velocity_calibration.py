@@ -90,7 +90,7 @@ def calibrate_velocity(body: MujocoBody, cpg: SpinalCPG, settings: CalibrationSe
     """
     if not isinstance(settings, CalibrationSettings):
         raise ValueError(f"settings must be a CalibrationSettings, got {type(settings).__name__}")
-    names = reflex_names(reflexes)
+    names = reflex_names(reflexes, body.name)
     freqs, amps, steer = (_increasing(name, values, low, high) for name, values, low, high in (
         ("freq_scales", freq_scales, 0.05, 3.0), ("amp_scales", amp_scales, 0.05, 2.0),
         ("steerings", steerings, -1.0, 1.0)))

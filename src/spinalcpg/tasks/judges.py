@@ -32,8 +32,6 @@ is not our body's senses), and the servo law updated at 20 Hz rather than every 
 
 from __future__ import annotations
 
-from dataclasses import replace
-
 import gymnasium
 import mujoco
 import numpy as np
@@ -42,7 +40,6 @@ from dm_control.utils import rewards
 from spinalcpg.bodies.falls import UPRIGHT_UP_Z
 from spinalcpg.bodies.joint_pd import joint_actuator, servo_torques
 from spinalcpg.presets import build, careful_config
-from spinalcpg.reflexes import DEFAULT_REFLEXES
 from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.tasks.walk import walker_for
 
@@ -85,7 +82,7 @@ def judged_walk(robot: str, seed: int, seconds: float = EPISODE_S) -> dict:
     """One episode of ``robot`` from the tasks' random start: ``{"walk": return, "run": return,
     "mean_forward_mps", "righted_s"}`` (pure, for backends). ``righted_s``: when up-axis z first
     passed :data:`~spinalcpg.bodies.falls.UPRIGHT_UP_Z` (s), None if never."""
-    conditions = replace(Conditions(start="random"), reflexes=DEFAULT_REFLEXES)
+    conditions = Conditions(start="random")  # the robot's default reflexes
     body, cpg, _ = walker_for(robot, conditions, seed)
     forward = _forward_velocity(body)
     up_z, speed = [], []

@@ -26,7 +26,7 @@ import numpy as np
 
 from spinalcpg.bodies.falls import righted
 from spinalcpg.presets import careful_config
-from spinalcpg.reflexes import DEFAULT_REFLEXES, REFLEXES
+from spinalcpg.reflexes import REFLEXES, default_reflexes
 from spinalcpg.sim.conditions import Conditions, run_walk
 from spinalcpg.tasks.walk import walker_for
 
@@ -63,12 +63,13 @@ CONDITIONS: tuple[Condition, ...] = (
 CONDITION_NAMES: tuple[str, ...] = tuple(c.name for c in CONDITIONS)
 
 
-def reflex_sets(ablation: bool) -> list[tuple[str, tuple[str, ...], bool]]:
-    """``(label, reflex names, caution)``: the defaults, none (and no caution), all, the defaults without
-    caution; with ``ablation`` also each reflex alone (``only:NAME``) and all but each one (``-NAME``):
-    what each buys, and what the others lose without it."""
-    sets = [("default", DEFAULT_REFLEXES, True), ("none", (), False), ("all", tuple(REFLEXES), True),
-            ("default, no caution", DEFAULT_REFLEXES, False)]
+def reflex_sets(ablation: bool, robot: str | None = None) -> list[tuple[str, tuple[str, ...], bool]]:
+    """``(label, reflex names, caution)``: ``robot``'s defaults (:func:`~spinalcpg.reflexes.default_reflexes`),
+    none (and no caution), all, the defaults without caution; with ``ablation`` also each reflex alone
+    (``only:NAME``) and all but each one (``-NAME``): what each buys, and what the others lose without it."""
+    defaults = default_reflexes(robot)
+    sets = [("default", defaults, True), ("none", (), False), ("all", tuple(REFLEXES), True),
+            ("default, no caution", defaults, False)]
     if ablation:
         sets += [(f"only:{name}", (name,), True) for name in REFLEXES]
         sets += [(f"-{name}", tuple(n for n in REFLEXES if n != name), True) for name in REFLEXES]
@@ -128,7 +129,7 @@ def robustness_table(robot: str, backend, *, seeds: int = 10, seconds: float = 2
     for row in rows:
         n = 5 * seeds if row.rule == "righted" else seeds
         length = min(seconds, 6.0) if row.rule == "righted" else seconds
-        for label, names, caution in reflex_sets(ablation):
+        for label, names, caution in reflex_sets(ablation, robot):
             cells.append((row, label, names, n))
             work += [(robot, row.name, names, seed, length, config_path, variant, caution) for seed in range(n)]
     results = iter(backend.map(evaluate, work))
