@@ -3,9 +3,9 @@
 **Switch sequence.** walk -> trot -> pace -> bound -> gallop -> trot, ``--every`` s in each
 (each change morphs the CPG into the next gait's shipped config over 0.8 s; as
 ``spinalcpg walk --gait-sequence walk,trot,pace,bound,gallop,trot``), default reflexes, the
-heading free (``--hold-heading`` holds it: the heading hold's steering throws the Go2's pace,
-which falls with any steering at its speed): falls and the mean forward speed in each gait (after
-its first second).
+heading each robot's default (held on the dm quadruped; ``--hold-heading`` holds it on every robot: the heading
+hold's steering throws the Go2's pace, which falls with any steering at its speed): falls and the mean forward
+speed in each gait (after its first second).
 
 **Auto sweep.** The commanded speed ramps 0.2 m/s -> the fastest ladder gait's top speed ->
 0.2 m/s over ``--sweep-seconds`` (half up, half down) with ``--gait auto`` (the ladder of
@@ -56,7 +56,8 @@ class SpeedRamp:
         return self.controller(state)
 
 
-def switch_row(robot: str, seeds: range, every: float, hold_heading: bool) -> tuple[int, dict[int, list[float]]]:
+def switch_row(robot: str, seeds: range, every: float,
+               hold_heading: bool | None) -> tuple[int, dict[int, list[float]]]:
     """Falls and, per position in the sequence, the mean forward speed of every seed."""
     conditions = Conditions(hold_heading=hold_heading)
     schedule = [(i * every, g) for i, g in enumerate(SEQUENCE)]
@@ -105,7 +106,8 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--every", type=float, default=5.0, help="seconds in each gait of the sequence (default 5)")
     parser.add_argument("--sweep-seconds", type=float, default=60.0, help="the auto sweep's length (s, default 60)")
-    parser.add_argument("--hold-heading", action="store_true", help="hold the heading in the switch sequence")
+    parser.add_argument("--hold-heading", action=argparse.BooleanOptionalAction, default=None,
+                        help="hold the heading in the switch sequence, or not (default: each robot's)")
     parser.add_argument("--skip-switch", action="store_true")
     parser.add_argument("--skip-sweep", action="store_true")
     args = parser.parse_args()

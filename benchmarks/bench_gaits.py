@@ -8,12 +8,14 @@ the mean forward speed (m/s), falls, the footfall lags behind front-left measure
 the foot contacts (cycles; FR, RL, RR;
 :mod:`spinalcpg.sim.footfalls`, circular mean over seeds) against the gait's,
 and the largest lag error (cycles). Issue #13 asks >= 0.5 m/s, 0 falls and
-a lag error <= 0.1 for every gait on every robot. ``--hold-heading``: the brainstem holds the start
+a lag error <= 0.1 for every gait on every robot. The heading is each robot's default (held on the dm
+quadruped, as ``spinalcpg walk``); ``--hold-heading``: the brainstem holds the start
 heading from the IMU's yaw (:class:`~spinalcpg.brainstem.heading.HeadingController`, as ``spinalcpg walk
---hold-heading``), so a gait that wanders sideways open loop (the Ant's gallop) is measured walking straight.
+--hold-heading``) on every robot, so a gait that wanders sideways open loop (the Ant's gallop) is measured walking
+straight; ``--no-hold-heading`` frees it on every robot.
 
     python benchmarks/bench_gaits.py [--robots go2 ant] [--gaits trot pace] [--seeds 10] [--seed 0] [--seconds 20]
-        [--reflexes none] [--hold-heading] [--variant fast]
+        [--reflexes none] [--[no-]hold-heading] [--variant fast]
 """
 
 from __future__ import annotations
@@ -32,6 +34,8 @@ from spinalcpg.sim.footfalls import expected_lags, footfall_lags, lag_error, per
 #: The issue's targets.
 MIN_SPEED_MPS = 0.5
 MAX_LAG_ERROR = 0.1
+#: How the table's title names the heading: --hold-heading, --no-hold-heading, or each robot's default.
+HEADING = {True: ", heading held", False: ", heading free", None: ", heading as each robot's default"}
 
 
 def _circular_mean(lags: np.ndarray) -> np.ndarray:
@@ -50,7 +54,8 @@ def main() -> None:
     parser.add_argument("--seed", type=int, default=0, help="the first seed (default 0)")
     parser.add_argument("--seconds", type=float, default=20.0, help="per seed (s, default 20)")
     parser.add_argument("--reflexes", default="default", help="default (default), all, none or names")
-    parser.add_argument("--hold-heading", action="store_true", help="hold the start heading (IMU yaw)")
+    parser.add_argument("--hold-heading", action=argparse.BooleanOptionalAction, default=None,
+                        help="hold the start heading (IMU yaw), or not (default: each robot's)")
     parser.add_argument("--variant", default=None, help="a shipped variant of each config (default: the default)")
     args = parser.parse_args()
     conditions = Conditions(reflexes=args.reflexes, hold_heading=args.hold_heading)
@@ -72,7 +77,7 @@ def main() -> None:
                 rows.append((robot, gait, source, float(np.mean(speeds)), falls, mean_lags,
                              lag_error(mean_lags, GAITS[gait])))
     print(f"gait table: seeds {args.seed}-{args.seed + args.seeds - 1} x {args.seconds:g} s, "
-          f"reflexes {args.reflexes}, perturbation 0.5{', heading held' if args.hold_heading else ''}; "
+          f"reflexes {args.reflexes}, perturbation 0.5{HEADING[args.hold_heading]}; "
           f"targets >= {MIN_SPEED_MPS} m/s, 0 falls, lag error <= {MAX_LAG_ERROR} cycle")
     print(f"{'robot':<14}{'gait':<8}{'speed':>7}{'falls':>6}  {'lags FR RL RR (want)':<34}{'error':>6}  ok  config")
     for robot, gait, source, speed, falls, lags, error in rows:

@@ -155,3 +155,34 @@ def test_heading_hold_on_a_straight_trot(go2, go2_trot):
     result = run_rollout(go2, cpg, 10.0, 1, descending=HeadingController(), perturbation=0.5, record=True)
     assert abs(mean_heading_change(result.trace, 5 * GO2_STRIDE_S)) < 1.0
     assert result.lateral_drift_m < 0.01 * result.distance_m
+
+
+def test_each_robot_holds_its_heading_by_default_where_its_registry_entry_says_so():
+    from spinalcpg.bodies import ROBOTS
+    from spinalcpg.sim.conditions import Conditions
+
+    for name, entry in ROBOTS.items():
+        assert Conditions().holds_heading(name) is entry.hold_heading
+    assert Conditions().holds_heading("dm-quadruped") and not Conditions().holds_heading("go2")
+    # a commanded steering or speed, or an explicit choice, overrides the robot's default
+    assert not Conditions(steering=0.5).holds_heading("dm-quadruped")
+    assert not Conditions(speed_mps=1.0).holds_heading("dm-quadruped")
+    assert not Conditions(hold_heading=False).holds_heading("dm-quadruped")
+    assert Conditions(hold_heading=True).holds_heading("go2")
+    assert "heading held" in Conditions().label("dm-quadruped") and "heading" not in Conditions().label("go2")
+    with pytest.raises(ValueError, match="hold_heading"):
+        Conditions(hold_heading="yes")
+
+
+def test_the_dm_quadruped_climbs_a_slope_straight_by_default_where_free_it_turns_downhill():
+    from spinalcpg.sim.conditions import Conditions, run_walk
+
+    walks = {}
+    for hold in (None, False):  # the robot's default (held), and free
+        conditions = Conditions(terrain="slope:15", hold_heading=hold)
+        body, cpg, _ = build("dm-quadruped", scene=conditions.scene(0))
+        walks[hold] = run_walk(body, cpg, conditions, 10.0, 0)
+    assert walks[None].falls == 0 and abs(walks[None].heading_change_deg) < 15.0
+    assert walks[None].mean_forward_speed_mps > 1.2  # uphill, along the start heading
+    assert abs(walks[False].heading_change_deg) > 45.0  # free, it turns across and down the hill
+    assert walks[False].mean_forward_speed_mps < walks[None].mean_forward_speed_mps - 0.3

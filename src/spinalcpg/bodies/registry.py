@@ -39,6 +39,8 @@ class Robot:
         reflexes: the reflexes on by default on this robot (``--reflexes default``; names of
             :data:`spinalcpg.reflexes.REFLEXES`); empty for the package's
             :data:`~spinalcpg.reflexes.DEFAULT_REFLEXES`.
+        hold_heading: whether the brainstem holds the start heading (the IMU's yaw) by default where a walk
+            commands no steering and no speed (:class:`~spinalcpg.sim.conditions.Conditions`, ``spinalcpg walk``).
     """
 
     name: str
@@ -52,6 +54,7 @@ class Robot:
     scale_genes: tuple[GeneSpec, ...] = ()
     righting: tuple[float, ...] = ()
     reflexes: tuple[str, ...] = ()
+    hold_heading: bool = False
 
     def _attr(self, name: str):
         return getattr(importlib.import_module(self.module), name)
@@ -118,6 +121,9 @@ ROBOTS: dict[str, Robot] = {
             # load and slope adaptation on too: stairs of 5 cm 7 -> 10 of 10, no cell of the robustness table
             # lost, every gait's verdict kept (README, "Per-robot default reflexes")
             reflexes=("posture", "sway", "support", "righting"),
+            # open loop it turns downhill on a climb (-0.56 m/s along its start heading on 15 deg); held, it climbs
+            # at 1.71, and no cell of its robustness table loses a run (README, "Per-robot defaults")
+            hold_heading=True,
         ),
         Robot(
             name="ant",

@@ -49,12 +49,13 @@ def add_condition_options(parser: argparse.ArgumentParser) -> None:
                              "(default upright)")
     parser.add_argument("--feedback-delay", type=float, default=0.0, metavar="S",
                         help="sensory delay of every control stage (s, 0..1, default 0)")
-    parser.add_argument("--hold-heading", action="store_true",
-                        help="the brainstem holds the start heading by steering (excludes --steering)")
+    parser.add_argument("--hold-heading", action=argparse.BooleanOptionalAction, default=None,
+                        help="the brainstem holds the start heading by steering (excludes --steering); default: "
+                             "the robot's, held on the dm quadruped where no steering or speed is commanded")
     parser.add_argument("--reflexes", default="default", metavar="LIST",
                         help="all, none, default or names: load, stumble, posture, sway, support, righting, "
-                             "joined by commas, default among them (e.g. default,support); default: default, the robot's "
-                             "(posture,sway,righting; support too on the dm quadruped)")
+                             "joined by commas, default among them (e.g. default,support); default: default, the "
+                             "robot's (posture,sway,righting; support too on the dm quadruped)")
     parser.add_argument("--caution", default="on", choices=("on", "off"),
                         help="terrain caution: start in the careful trot, walk fast once the ground is calm, "
                              "back to care when it shakes or tilts the trunk, the support reflex on while careful "

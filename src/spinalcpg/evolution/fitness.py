@@ -52,8 +52,8 @@ INVALID_SCORE = -10.0
 TERRAIN_LAYOUTS = 4
 #: Compiled scene models kept per process (a Go2 on boxes is about 40 MB).
 MODEL_CACHE_SIZE = 16
-#: Flat ground, no reflexes: the fitness of a plain run.
-PLAIN = (Conditions(reflexes="none"),)
+#: Flat ground, no reflexes, the heading free: the fitness of a plain run.
+PLAIN = (Conditions(reflexes="none", hold_heading=False),)
 #: Metrics of RolloutResult averaged into a genome's record.
 METRIC_KEYS = ("mean_forward_speed_mps", "distance_m", "lateral_drift_m", "heading_change_deg",
                "falls", "cost_of_transport", "energy_j", "footfall_lag_error")

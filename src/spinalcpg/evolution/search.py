@@ -106,8 +106,10 @@ class EvolutionSettings:
         return dataclasses.asdict(self)
 
     def rollout_conditions(self) -> tuple[Conditions, ...]:
-        """The :class:`~spinalcpg.sim.conditions.Conditions` of :attr:`conditions` with :attr:`reflexes`."""
-        return tuple(parse_conditions(spec, self.reflexes) for spec in self.conditions)
+        """The :class:`~spinalcpg.sim.conditions.Conditions` of :attr:`conditions` with :attr:`reflexes`, the heading
+        free on every robot (the fitness scores drift and heading, which a held heading would hide)."""
+        return tuple(dataclasses.replace(parse_conditions(spec, self.reflexes), hold_heading=False)
+                     for spec in self.conditions)
 
 
 @dataclass(frozen=True)

@@ -15,6 +15,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
+from spinalcpg.bodies.registry import ROBOTS
 from spinalcpg.brainstem.caution import CARE_REFLEXES, CAREFUL_ENTRY_S, CAREFUL_GAIT, TerrainCaution
 from spinalcpg.brainstem.gait_choice import GaitSchedule, Repertoire
 from spinalcpg.brainstem.heading import HeadingController
@@ -53,7 +54,9 @@ class Conditions:
             walking robot's defaults (:func:`~spinalcpg.reflexes.default_reflexes`, resolved by :meth:`reflex_names`).
         steering: held steering, [-1, 1], + turns right; default 0.
         hold_heading: the brainstem holds the start heading (from the IMU's yaw) by steering
-            (:class:`~spinalcpg.brainstem.heading.HeadingController`); excludes ``steering``.
+            (:class:`~spinalcpg.brainstem.heading.HeadingController`); True excludes ``steering``; None (the
+            default) is the walking robot's default (:attr:`spinalcpg.bodies.registry.Robot.hold_heading`) where
+            no steering and no speed are commanded, else False (:meth:`holds_heading`).
         speed_mps: a commanded forward speed (m/s, [0, 10]), or None for the config's own
             drive: the brainstem follows it with the config's velocity map
             (:class:`~spinalcpg.brainstem.velocity.VelocityController`); excludes ``steering``
@@ -72,7 +75,7 @@ class Conditions:
     feedback_delay_s: float = 0.0
     reflexes: str | tuple[str, ...] = "default"
     steering: float = 0.0
-    hold_heading: bool = False
+    hold_heading: bool | None = None
     speed_mps: float | None = None
     yaw_rate_dps: float = 0.0
     caution: bool = True
@@ -85,9 +88,10 @@ class Conditions:
         if self.start not in STARTS:
             raise ValueError(f"start must be one of {STARTS}, got {self.start!r}")
         object.__setattr__(self, "reflexes", reflex_spec(self.reflexes))
-        for name in ("hold_heading", "caution"):
-            if not isinstance(getattr(self, name), bool):
-                raise ValueError(f"{name} must be True or False, got {getattr(self, name)!r}")
+        if not isinstance(self.caution, bool):
+            raise ValueError(f"caution must be True or False, got {self.caution!r}")
+        if self.hold_heading is not None and not isinstance(self.hold_heading, bool):
+            raise ValueError(f"hold_heading must be True, False or None (the robot's), got {self.hold_heading!r}")
         if self.hold_heading and self.steering:
             raise ValueError(f"hold_heading and steering ({self.steering!r}) exclude each other")
         if self.speed_mps is None:
@@ -99,6 +103,13 @@ class Conditions:
                 raise ValueError(f"speed_mps ({self.speed_mps!r}) excludes steering and hold_heading")
         self.scene(0)  # checks friction and payload
 
+    def holds_heading(self, robot: str | None) -> bool:
+        """Whether the brainstem holds the start heading when ``robot`` walks these conditions."""
+        if self.hold_heading is not None:
+            return self.hold_heading
+        entry = ROBOTS.get(robot) if isinstance(robot, str) else None
+        return entry is not None and entry.hold_heading and not self.steering and self.speed_mps is None
+
     def reflex_names(self, robot: str | None) -> tuple[str, ...]:
         """The reflexes these conditions switch on for ``robot`` (a registry name; ``default`` resolved)."""
         return reflex_names(self.reflexes, robot)
@@ -109,8 +120,8 @@ class Conditions:
                      payload_kg=self.payload_kg)
 
     def label(self, robot: str | None = None) -> str:
-        """A short description, e.g. ``boxes:0.06, kicks 1.5 m/s, reflexes load+posture`` (the reflexes as on
-        ``robot``: :meth:`reflex_names`)."""
+        """A short description, e.g. ``boxes:0.06, kicks 1.5 m/s, reflexes load+posture`` (the heading and the
+        reflexes as on ``robot``: :meth:`holds_heading`, :meth:`reflex_names`)."""
         parts = [self.terrain]
         if self.kick_mps:
             parts.append(f"kicks {self.kick_mps:g} m/s")
@@ -124,7 +135,7 @@ class Conditions:
             parts.append(f"delay {1000 * self.feedback_delay_s:g} ms")
         if self.steering:
             parts.append(f"steering {self.steering:+g}")
-        if self.hold_heading:
+        if self.holds_heading(robot):
             parts.append("heading held")
         if self.speed_mps is not None:
             parts.append(f"command {self.speed_mps:g} m/s, {self.yaw_rate_dps:+g} deg/s")
@@ -190,7 +201,7 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
         else:
             drive = VelocityController(velocity, conditions.speed_mps, conditions.yaw_rate_dps)
     else:
-        drive = HeadingController() if conditions.hold_heading else Drive(steering=conditions.steering)
+        drive = HeadingController() if conditions.holds_heading(body.name) else Drive(steering=conditions.steering)
     if gait_schedule is not None:
         drive = GaitSchedule(gait_schedule, drive)
     gaits, entry_s = None if repertoire is None else dict(repertoire.configs), None
