@@ -119,7 +119,7 @@ ROBOTS: dict[str, Robot] = {
                       # rock_cos
                       -1.122, -0.414, 1.647, -0.885, 0.02, 1.669, -0.1, -0.611, -0.824, 1.264, 0.875, 0.606),
             # load and slope adaptation on too: stairs of 5 cm 7 -> 10 of 10, no cell of the robustness table
-            # lost, every gait's verdict kept (README, "Per-robot default reflexes")
+            # lost, every gait's verdict kept (README, "Per-robot defaults")
             reflexes=("posture", "sway", "support", "righting"),
             # open loop it turns downhill on a climb (-0.56 m/s along its start heading on 15 deg); held, it climbs
             # at 1.71, and no cell of its robustness table loses a run (README, "Per-robot defaults")
