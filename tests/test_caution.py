@@ -199,3 +199,23 @@ def test_the_go2_walks_careful_on_rough_ground_and_fast_on_flat_ground():
     body, cpg, _ = walker_for("go2", off, 1)
     plain = run_walk(body, cpg, off, 6.0, 1, careful=careful_config("go2"), record=True)
     assert plain.trace.gait_sequence() == []  # nothing names a gait: the trot throughout
+
+
+def test_a_cpg_walked_again_after_a_rollout_that_ended_careful_still_walks_its_fast_gait():
+    # `spinalcpg walk --seeds N` walks one body and CPG seed after seed; a kick of 2 m/s throws the Go2
+    # on seeds 100 and 101 alike (the fast trot, 3.55 s), and caution ends the first rollout careful
+    from spinalcpg.sim.conditions import Conditions, run_walk
+    from spinalcpg.tasks.walk import walker_for
+
+    conditions = Conditions(kick_mps=2.0)
+    alone = {}
+    for seed in (100, 101):
+        body, cpg, _ = walker_for("go2", conditions, seed)
+        alone[seed] = run_walk(body, cpg, conditions, 5.0, seed, careful=careful_config("go2"))
+    body, cpg, _ = walker_for("go2", conditions, 100)
+    run_walk(body, cpg, conditions, 5.0, 100, careful=careful_config("go2"))
+    assert cpg.config is not cpg.home_config  # it ended in the careful gait
+    again = run_walk(body, cpg, conditions, 5.0, 101, careful=careful_config("go2"))
+    assert alone[101].falls == 1  # the fast trot falls to this kick
+    assert (again.falls, again.time_to_first_fall_s) == (alone[101].falls, alone[101].time_to_first_fall_s)
+    assert again.mean_forward_speed_mps == pytest.approx(alone[101].mean_forward_speed_mps, abs=1e-9)

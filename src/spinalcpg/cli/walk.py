@@ -157,7 +157,7 @@ def run(args) -> int:
         doc = result_json(results[0], gait=gait, config=source, steering=args.steering,
                           perturbation=args.perturbation, conditions=conditions.label(body.name),
                           reflexes=list(conditions.reflex_names(body.name)))
-        named = gait_name(cpg.config.phase_offsets)
+        named = gait_name(cpg.home_config.phase_offsets)
         walked = repertoire is not None or careful is not None
         doc["gaits"] = results[0].trace.gait_sequence() if walked else [named] if named else []
         if tracked is not None:

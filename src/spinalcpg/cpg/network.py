@@ -367,6 +367,11 @@ class SpinalCPG:
         return self.batch.config
 
     @property
+    def home_config(self) -> SpinalCPGConfig:
+        """The config the CPG was built with, which :meth:`reset` returns to (:attr:`config` is the one walked now)."""
+        return self.batch.home_config
+
+    @property
     def n_actuators(self) -> int:
         return self.batch.n_actuators
 

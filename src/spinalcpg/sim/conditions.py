@@ -207,8 +207,10 @@ def run_walk(body: MujocoBody, cpg: SpinalCPG, conditions: Conditions, seconds: 
     gaits, entry_s = None if repertoire is None else dict(repertoire.configs), None
     names, care = conditions.reflex_names(body.name), ()
     if careful is not None and conditions.caution and conditions.speed_mps is None:
-        home = gait_name(cpg.config.phase_offsets) or "own"
-        gaits = {home: cpg.config, **(gaits or {}), CAREFUL_GAIT: careful}
+        # the config a reset returns to, not the one the last rollout ended in (a CPG walked again after a
+        # rollout that ended careful would otherwise take its careful gait for its fast one)
+        home = gait_name(cpg.home_config.phase_offsets) or "own"
+        gaits = {home: cpg.home_config, **(gaits or {}), CAREFUL_GAIT: careful}
         drive, entry_s = TerrainCaution(home, body.control_dt, drive), {CAREFUL_GAIT: CAREFUL_ENTRY_S}
         care = tuple(n for n in CARE_REFLEXES if n not in names)
     reflexes = [GaitGated(r, {CAREFUL_GAIT}) if r.name in care else r
