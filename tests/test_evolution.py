@@ -189,6 +189,17 @@ def test_bad_conditions_are_refused_naming_them(conditions, reflexes, match):
         EvolutionSettings("go2", "trot", conditions=conditions, reflexes=reflexes)
 
 
+def test_the_settings_keep_the_reflexes_a_default_stands_for_on_their_robot():
+    # a checkpoint written under one meaning of `default` is not resumed under another, and the provenance
+    # names what ran
+    assert EvolutionSettings("go2", "trot", reflexes="default").reflexes == "posture,sway,righting"
+    assert EvolutionSettings("dm-quadruped", "trot", reflexes="default").reflexes == "posture,sway,support,righting"
+    assert EvolutionSettings("go2", "trot").reflexes == "none"
+    assert EvolutionSettings("go2", "trot", reflexes="all").reflexes == "load,stumble,posture,sway,support,righting"
+    assert EvolutionSettings("go2", "trot", reflexes="sway, posture").rollout_conditions()[0].reflexes == (
+        "posture", "sway")
+
+
 def test_randomised_fitness_runs_every_seed_under_every_condition():
     from spinalcpg.evolution.fitness import RolloutTask, evaluate_genome
     from spinalcpg.sim.conditions import parse_conditions

@@ -43,6 +43,7 @@ from spinalcpg.evolution.checkpoint import RunState, checkpoint_doc, read_checkp
 from spinalcpg.evolution.fitness import TERRAIN_LAYOUTS, FitnessWeights, RolloutTask, evaluate_genome, mean_metrics
 from spinalcpg.evolution.genome import Genome
 from spinalcpg.progress import progress_bar
+from spinalcpg.reflexes import reflex_names
 from spinalcpg.sim.conditions import Conditions, parse_conditions
 
 
@@ -61,7 +62,9 @@ class EvolutionSettings:
         weights: fitness weights.
         conditions: condition specs (:func:`~spinalcpg.sim.conditions.parse_conditions`, e.g.
             ``boxes:0.06+kick:1``); every seed runs under each. Default ``("flat",)``.
-        reflexes: the reflexes of every rollout (``none``, ``default``, ``all`` or names). Default none.
+        reflexes: the reflexes of every rollout (``none``, ``default``, ``all`` or names), kept as the names they
+            stand for on ``robot`` (``"posture,sway,righting"``; ``"none"``): a checkpoint or a provenance then
+            says what ran, whatever a later ``default`` means. Default none.
         layouts: random terrains are laid out in this many ways, picked by each rollout's seed, >= 1.
             Default :data:`~spinalcpg.evolution.fitness.TERRAIN_LAYOUTS` (4).
         careful_of: None (default), or the path of a cpg_config.json whose careful gait is evolved: every
@@ -88,7 +91,8 @@ class EvolutionSettings:
         object.__setattr__(self, "conditions", tuple(self.conditions))
         if not self.conditions:
             raise ValueError("conditions must name at least one condition, e.g. ('flat',)")
-        self.rollout_conditions()  # ValueError naming a bad spec or reflex
+        object.__setattr__(self, "reflexes", ",".join(reflex_names(self.reflexes, self.robot)) or "none")
+        self.rollout_conditions()  # ValueError naming a bad spec
         checks = (
             ("seconds", math.isfinite(self.seconds) and self.seconds > 0, "a number > 0"),
             ("seeds", self.seeds >= 1, "an integer >= 1"),
