@@ -28,8 +28,6 @@ from __future__ import annotations
 import math
 from dataclasses import dataclass
 
-import numpy as np
-
 from spinalcpg.params import check_fields, param
 from spinalcpg.reflexes.base import Reflex, Walker
 
@@ -67,8 +65,9 @@ class Support(Reflex):
     def __init__(self, walker: Walker, gains: SupportGains = SupportGains()) -> None:  # noqa: B008 -- frozen
         self.walker, self.gains = walker, gains
         self._alpha = 1.0 - math.exp(-walker.dt / gains.tau_s)
-        self._length = walker.slot(walker.length_slot)
-        self._swing = walker.slot(walker.swing_slot)
+        # every leg's joint of a slot as a strided view: basic slicing, not a gather (a third of the call's time)
+        self._length = slice(walker.length_slot, None, walker.per_leg)
+        self._swing = slice(walker.swing_slot, None, walker.per_leg)
         self.reset()
 
     def reset(self) -> None:
@@ -82,9 +81,12 @@ class Support(Reflex):
         self.pitch += a * (s.pitch - self.pitch)
         command = signals.command.copy()
         command[self._length] -= g.load_gain * min(max(self.load_ratio - 1.0, 0.0), 1.0)
+        swing = command[self._swing]  # a view into command
         uphill = max(-self.pitch, 0.0)
         if uphill > 0.0:
-            stance = w.in_stance(w.cpg.phases)
-            command[self._swing] *= np.where(stance, 1.0 + g.push_gain * uphill, 1.0)
-        command[self._swing] -= g.lean_gain * self.pitch - g.climb_lean_gain * max(uphill - g.climb_pitch_rad, 0.0)
+            push = 1.0 + g.push_gain * uphill
+            for leg, in_stance in enumerate(w.in_stance(w.cpg.phases)):
+                if in_stance:
+                    swing[leg] *= push
+        swing -= g.lean_gain * self.pitch - g.climb_lean_gain * max(uphill - g.climb_pitch_rad, 0.0)
         signals.command = command
