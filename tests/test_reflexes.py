@@ -445,6 +445,21 @@ def test_conditions_keep_default_until_a_robot_resolves_it():
         Conditions(reflexes="default,wings")
 
 
+def test_the_dm_quadrupeds_defaults_climb_stairs_where_the_go2s_set_falls():
+    # stairs of 5 cm, seed 100 (README, "Per-robot defaults"): without `support` the robot falls on the steps
+    pytest.importorskip("mujoco")
+    from spinalcpg.sim.conditions import Conditions, run_walk
+    from spinalcpg.tasks.walk import walker_for
+
+    walks = {}
+    for spec in ("default", DEFAULT_REFLEXES):
+        conditions = Conditions(terrain="stairs:0.05", reflexes=spec)
+        body, cpg, _ = walker_for("dm-quadruped", conditions, 100)
+        walks[spec] = run_walk(body, cpg, conditions, 10.0, 100)
+    assert walks["default"].falls == 0 and walks["default"].mean_forward_speed_mps > 1.5
+    assert walks[DEFAULT_REFLEXES].falls > 0
+
+
 def test_make_reflexes_builds_the_bodys_own_defaults():
     pytest.importorskip("mujoco")
     from spinalcpg.presets import make_walker
