@@ -1,7 +1,9 @@
 """``spinalcpg walk``: the main job. A robot walks with the CPG; prints a summary.
 
 With no options the Go2 trots for 20 s on flat ground with the shipped
-configuration and the default reflexes. The condition options (``--terrain``,
+configuration and the default reflexes. The reflexes and whether the brainstem holds the start heading are each
+robot's own by default (its registry entry: the dm quadruped adds ``support`` and holds its heading;
+``--reflexes`` and ``--[no-]hold-heading`` choose). The condition options (``--terrain``,
 ``--kick``, ``--friction``, ``--payload``, ``--start``, ``--feedback-delay``,
 ``--reflexes``) test it; each seed lays out a random terrain anew. ``--speed V
 [--yaw-rate W]`` commands a forward speed (m/s) and a yaw rate (deg/s, + counter-
