@@ -142,6 +142,12 @@ def robot_names() -> tuple[str, ...]:
     return tuple(ROBOTS)
 
 
+def find_robot(name) -> Robot | None:
+    """The registry entry of ``name``, or None for a body the registry does not name (a user's own, whose
+    per-robot defaults are then the package's)."""
+    return ROBOTS.get(name) if isinstance(name, str) else None
+
+
 def get_robot(name: str) -> Robot:
     """The registry entry of ``name``.
 

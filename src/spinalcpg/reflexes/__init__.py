@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections.abc import Mapping
 
-from spinalcpg.bodies.registry import ROBOTS
+from spinalcpg.bodies.registry import find_robot
 from spinalcpg.reflexes.base import GaitGated, Reflex, SensoryFeedback, Walker
 from spinalcpg.reflexes.delay import SensoryDelay
 from spinalcpg.reflexes.load import LoadFeedback
@@ -43,7 +43,7 @@ def default_reflexes(robot: str | None = None) -> tuple[str, ...]:
     """The reflexes ``default`` stands for on ``robot``: its registry entry's
     (:attr:`~spinalcpg.bodies.registry.Robot.reflexes`), else :data:`DEFAULT_REFLEXES` (also for None or a
     body not in the registry)."""
-    entry = ROBOTS.get(robot) if isinstance(robot, str) else None
+    entry = find_robot(robot)
     return entry.reflexes if entry is not None and entry.reflexes else DEFAULT_REFLEXES
 
 

@@ -15,7 +15,7 @@ from collections.abc import Mapping, Sequence
 from dataclasses import dataclass
 
 from spinalcpg.bodies.base import STARTS, MujocoBody
-from spinalcpg.bodies.registry import ROBOTS
+from spinalcpg.bodies.registry import find_robot
 from spinalcpg.brainstem.caution import CARE_REFLEXES, CAREFUL_ENTRY_S, CAREFUL_GAIT, TerrainCaution
 from spinalcpg.brainstem.gait_choice import GaitSchedule, Repertoire
 from spinalcpg.brainstem.heading import HeadingController
@@ -107,7 +107,7 @@ class Conditions:
         """Whether the brainstem holds the start heading when ``robot`` walks these conditions."""
         if self.hold_heading is not None:
             return self.hold_heading
-        entry = ROBOTS.get(robot) if isinstance(robot, str) else None
+        entry = find_robot(robot)
         return entry is not None and entry.hold_heading and not self.steering and self.speed_mps is None
 
     def reflex_names(self, robot: str | None) -> tuple[str, ...]:
