@@ -498,3 +498,10 @@ def test_sway_leaves_robots_without_roll_axis_hips_alone(robot):
     runs = [run_rollout(body, cpg, 1.0, seed=1, perturbation=0.5, record=True,
                         reflexes=make_reflexes(spec, body, cpg)).trace for spec in ("posture", "posture,sway")]
     np.testing.assert_array_equal(runs[0].commands, runs[1].commands)
+
+
+def test_a_slots_slice_names_the_same_commands_as_its_indices():
+    walker = _walker()
+    commands = np.arange(walker.n_commands)
+    for slot in range(walker.per_leg):
+        assert commands[walker.slot_slice(slot)].tolist() == walker.slot(slot).tolist()

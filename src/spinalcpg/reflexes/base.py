@@ -83,6 +83,11 @@ class Walker:
         """Command indices of ``slot`` on the four legs (FL, FR, RL, RR)."""
         return np.arange(N_LEGS) * self.per_leg + slot
 
+    def slot_slice(self, slot: int) -> slice:
+        """The same indices as :meth:`slot`, as a strided slice: indexing with it is a view, not a gather
+        (cheaper in a reflex's every step)."""
+        return slice(slot, N_LEGS * self.per_leg, self.per_leg)
+
     def stance_phase(self, phases: np.ndarray) -> np.ndarray:
         """Each leg's phase measured from the middle of its stance (rad, (-pi, pi]); the stance is
         ``|value| <= pi x duty_factor`` (the hip retracting, see :mod:`spinalcpg.cpg.patterns`)."""

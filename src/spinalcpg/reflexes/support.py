@@ -65,9 +65,8 @@ class Support(Reflex):
     def __init__(self, walker: Walker, gains: SupportGains = SupportGains()) -> None:  # noqa: B008 -- frozen
         self.walker, self.gains = walker, gains
         self._alpha = 1.0 - math.exp(-walker.dt / gains.tau_s)
-        # every leg's joint of a slot as a strided view: basic slicing, not a gather (a third of the call's time)
-        self._length = slice(walker.length_slot, None, walker.per_leg)
-        self._swing = slice(walker.swing_slot, None, walker.per_leg)
+        self._length = walker.slot_slice(walker.length_slot)  # views, not gathers: a third of the call's time
+        self._swing = walker.slot_slice(walker.swing_slot)
         self.reset()
 
     def reset(self) -> None:
